@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(saflip VERSION 0.1.0 LANGUAGES CXX)
+
+# Options a preset sets; defaults suit a developer's first build.
+option(SAFLIP_WERROR "Treat warnings as errors (CI)" OFF)
+option(SAFLIP_BUILD_TESTS "Build unit, golden and property tests" ON)
+option(SAFLIP_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(SAFLIP_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(SAFLIP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SaflipModule)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(SAFLIP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+# One-way dependencies (DESIGN 2): core <- hal <- drivers <- rt_loop; sim and calib are host tools.
+foreach(dir core hal drivers rt_loop calib sim tests bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    if((dir STREQUAL "tests" AND NOT SAFLIP_BUILD_TESTS) OR (dir STREQUAL "bench" AND NOT SAFLIP_BUILD_BENCH))
+      continue()
+    endif()
+    add_subdirectory(${dir})
+  endif()
+endforeach()

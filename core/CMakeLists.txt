@@ -1,0 +1,7 @@
+# saflip_core: pure algorithms (DESIGN 2). Eigen and the standard library only; no I/O, no
+# exceptions, no allocation after initialisation. Exports headers under include/saflip/core/.
+saflip_add_library(NAME saflip_core REALTIME
+  SOURCES
+    src/frames.cpp
+    src/organised_index.cpp
+  DEPENDS Eigen3::Eigen)

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian packages saflip builds, tests and benchmarks with (DESIGN 2).
+# Non-interactive and idempotent: safe to run again on a machine that already has them.
+set -euo pipefail
+
+packages=(
+  # build
+  cmake ninja-build g++ clang-14 libclang-rt-14-dev
+  # core and everywhere
+  libeigen3-dev
+  # host tools: configuration files, command lines, JSON outputs
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  # tests and benchmarks (nanoflann only as a benchmark baseline)
+  libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev python3
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then
+  sudo_cmd=(sudo)
+fi
+
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+echo "install-deps: ${#packages[@]} packages present"
