@@ -1,0 +1,4 @@
+# Simulator libraries (DESIGN 7): world, vehicle, scoring, log, report.
+saflip_add_test(NAME test_sim_world
+  SOURCES test_world_scenes.cpp test_world_queries.cpp test_world_mesh_io.cpp
+  LIBS saflip_sim_world saflip_sim_common saflip_test_support)
