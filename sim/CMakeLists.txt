@@ -3,6 +3,10 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# Simulator libraries (DESIGN 7), one target per sub-folder.
+add_subdirectory(common)
+add_subdirectory(world)
+
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
 # tool/main.cpp; add its source and libraries below.
 saflip_add_executable(NAME saflip_cli OUTPUT_NAME saflip
