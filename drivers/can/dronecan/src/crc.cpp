@@ -1,0 +1,26 @@
+#include "saflip/dronecan/crc.hpp"
+
+#include <array>
+
+namespace saflip::drivers::can::dronecan {
+
+std::uint16_t crc16_add(std::uint16_t crc, std::span<const std::uint8_t> bytes) {
+  for (const std::uint8_t b : bytes) {
+    crc = static_cast<std::uint16_t>(crc ^ (b << 8));
+    for (int i = 0; i < 8; ++i) {
+      crc = (crc & 0x8000U) != 0 ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021U)
+                                 : static_cast<std::uint16_t>(crc << 1);
+    }
+  }
+  return crc;
+}
+
+std::uint16_t crc_seed(std::uint64_t signature) {
+  std::array<std::uint8_t, 8> le{};
+  for (std::size_t i = 0; i < le.size(); ++i) {
+    le[i] = static_cast<std::uint8_t>(signature >> (8 * i));
+  }
+  return crc16_add(kCrcInit, le);
+}
+
+}  // namespace saflip::drivers::can::dronecan
