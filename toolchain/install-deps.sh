@@ -12,6 +12,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   # tests and benchmarks (nanoflann only as a benchmark baseline)
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev python3
+  # simulator (sim/world): Embree 3 ray casting, Assimp site-model loading
+  libembree-dev libassimp-dev
 )
 
 sudo_cmd=()
@@ -22,4 +24,9 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+# The MCAP read-back test (tests/sim) runs the official @mcap/core reader on Node.js. Machine
+# images ship Node 20 with npm; only a machine without npm gets Debian's (which also works).
+if ! command -v npm >/dev/null 2>&1; then
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null
+fi
 echo "install-deps: ${#packages[@]} packages present"
