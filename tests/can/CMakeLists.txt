@@ -10,3 +10,4 @@ saflip_add_test(NAME test_dronecan_reassembler SOURCES test_dronecan_reassembler
   LIBS saflip_drivers_dronecan saflip_test_support nlohmann_json::nlohmann_json)
 saflip_add_test(NAME test_dronecan_imu_source SOURCES test_dronecan_imu_source.cpp
   LIBS saflip_drivers_dronecan saflip_test_support)
+saflip_add_test(NAME test_socketcan_frames SOURCES test_socketcan_frames.cpp LIBS saflip_drivers_socketcan)
