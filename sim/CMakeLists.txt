@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # Simulator libraries (DESIGN 7), one target per sub-folder.
 add_subdirectory(common)
 add_subdirectory(world)
+add_subdirectory(scoring)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
 # tool/main.cpp; add its source and libraries below.
