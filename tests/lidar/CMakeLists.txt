@@ -1,6 +1,6 @@
 # LiDAR tests: codecs, scan assembly, capture readers, UDP receive; golden tests on the real
 # captures in ../shared/data/lidar.
 saflip_add_test(NAME test_lidar_golden
-  SOURCES test_velodyne_golden.cpp
-  LIBS saflip_drivers_velodyne saflip_drivers_pcap
+  SOURCES test_velodyne_golden.cpp test_ouster_golden.cpp
+  LIBS saflip_drivers_velodyne saflip_drivers_ouster saflip_drivers_ouster_json saflip_drivers_pcap
   LABELS golden)

@@ -1,0 +1,209 @@
+#include "saflip/ouster/ouster_scan.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace saflip::drivers::ouster {
+
+bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
+  if (!validate(info, what)) {
+    return false;
+  }
+  info_ = info;
+  fmt_ = packet_format(info.profile, info.pixels_per_column, info.columns_per_packet);
+  order_ = beam_order(info);
+  const std::uint32_t n = info.pixels_per_column;
+  const std::uint32_t w = info.columns_per_frame;
+  for (auto& s : scans_) {
+    s.init(n, w);
+    s.reset(n);
+  }
+  cos_enc_.resize(w);
+  sin_enc_.resize(w);
+  for (std::uint32_t c = 0; c < w; ++c) {
+    const double th = 2.0 * std::numbers::pi * (1.0 - static_cast<double>(c) / w);
+    cos_enc_[c] = static_cast<float>(std::cos(th));
+    sin_enc_[c] = static_cast<float>(std::sin(th));
+  }
+  cos_beam_az_.resize(n);
+  sin_beam_az_.resize(n);
+  cos_alt_.resize(n);
+  sin_alt_.resize(n);
+  for (std::uint32_t b = 0; b < n; ++b) {
+    const double ta = -2.0 * std::numbers::pi * info.beam_azimuth_deg[b] / 360.0;
+    const double phi = 2.0 * std::numbers::pi * info.beam_altitude_deg[b] / 360.0;
+    cos_beam_az_[b] = static_cast<float>(std::cos(ta));
+    sin_beam_az_[b] = static_cast<float>(std::sin(ta));
+    cos_alt_[b] = static_cast<float>(std::cos(phi));
+    sin_alt_[b] = static_cast<float>(std::sin(phi));
+  }
+  const auto& t = info.lidar_to_sensor_transform;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      rot_(r, c) = static_cast<float>(t[static_cast<std::size_t>(4 * r + c)]);
+    }
+    trans_mm_[r] = static_cast<float>(t[static_cast<std::size_t>(4 * r + 3)]);
+  }
+  n_mm_ = static_cast<float>(info.lidar_origin_to_beam_origin_mm);
+  received_.assign(w, 0);
+  window_columns_ = info.column_window_first <= info.column_window_last
+                        ? info.column_window_last - info.column_window_first + 1
+                        : w - info.column_window_first + info.column_window_last + 1;
+  counters_ = {};
+  in_scan_ = have_emitted_ = false;
+  return true;
+}
+
+bool ScanAssembler::in_window(std::uint32_t c) const {
+  return info_.column_window_first <= info_.column_window_last
+             ? c >= info_.column_window_first && c <= info_.column_window_last
+             : c >= info_.column_window_first || c <= info_.column_window_last;
+}
+
+Eigen::Vector3f ScanAssembler::point_m(std::uint32_t beam, std::uint32_t column, std::uint32_t range_mm) const {
+  const float r = static_cast<float>(range_mm);
+  const float ce = cos_enc_[column];
+  const float se = sin_enc_[column];
+  // cos/sin(theta_e + theta_a) by the angle-sum identities: no trig per point.
+  const float c_sum = ce * cos_beam_az_[beam] - se * sin_beam_az_[beam];
+  const float s_sum = se * cos_beam_az_[beam] + ce * sin_beam_az_[beam];
+  const float rr = (r - n_mm_) * cos_alt_[beam];
+  const Eigen::Vector3f p_lidar_mm(rr * c_sum + n_mm_ * ce, rr * s_sum + n_mm_ * se, (r - n_mm_) * sin_alt_[beam]);
+  return (rot_ * p_lidar_mm + trans_mm_) * 1e-3F;
+}
+
+void ScanAssembler::begin_scan(std::uint16_t frame_id, std::int64_t t_recv_ns) {
+  hal::LidarScan& s = scans_[cur_];
+  s.reset(info_.pixels_per_column);
+  s.set_invalid_grid(info_.columns_per_frame);
+  s.meta.t_ns = t_recv_ns;
+  s.meta.frame_id = frame_id;
+  std::fill(received_.begin(), received_.end(), std::uint8_t{0});
+  received_count_ = 0;
+  packets_ = 0;
+  frame_id_ = frame_id;
+  first_ts_ns_ = 0;
+  have_first_ts_ = false;
+  in_scan_ = true;
+}
+
+void ScanAssembler::finish_scan() {
+  hal::LidarScan& s = scans_[cur_];
+  const std::uint32_t lost = window_columns_ - received_count_;
+  s.meta.sequence = sequence_++;
+  s.meta.packets_used = packets_;
+  s.meta.lost_columns = lost;
+  s.meta.lost_packets = (lost + fmt_.columns_per_packet - 1) / fmt_.columns_per_packet;
+  s.meta.complete = lost == 0;
+  counters_.lost_columns += lost;
+  counters_.lost_packets += s.meta.lost_packets;
+  if (s.meta.complete) {
+    ++counters_.scans_complete;
+  } else {
+    ++counters_.scans_partial;
+  }
+  have_emitted_ = true;
+  last_emitted_frame_ = frame_id_;
+  done_ = cur_;
+  cur_ = 1 - cur_;
+  in_scan_ = false;
+}
+
+bool ScanAssembler::flush() {
+  if (!in_scan_) {
+    return false;
+  }
+  finish_scan();
+  return true;
+}
+
+bool ScanAssembler::add(std::span<const std::uint8_t> payload, std::int64_t t_recv_ns) {
+  ++counters_.packets_received;
+  PacketView view;
+  hal::LidarDrop why{};
+  if (!view.bind(payload, fmt_, why)) {
+    counters_.count(why);
+    return false;
+  }
+  if ((info_.serial != 0 && view.serial() != 0 && view.serial() != info_.serial) ||
+      (info_.init_id != 0 && view.init_id() != 0 && view.init_id() != info_.init_id)) {
+    counters_.count(hal::LidarDrop::kWrongModel);  // another sensor (or re-initialised) on this port
+    return false;
+  }
+  const std::uint16_t frame = view.frame_id();
+  for (std::uint32_t c = 0; c < fmt_.columns_per_packet; ++c) {
+    const ColumnFields col = view.column(c);
+    if (col.measurement_id >= info_.columns_per_frame || col.frame_id != frame) {
+      counters_.count(hal::LidarDrop::kBadField);
+      return false;
+    }
+  }
+  if (have_emitted_ && frame == last_emitted_frame_ && !(in_scan_ && frame == frame_id_)) {
+    counters_.count(hal::LidarDrop::kOutOfOrder);
+    return false;
+  }
+  bool finished = false;
+  if (in_scan_ && frame != frame_id_) {
+    finish_scan();
+    finished = true;
+  }
+  if (!in_scan_) {
+    begin_scan(frame, t_recv_ns);
+  }
+  hal::LidarScan& s = scans_[cur_];
+  const std::uint32_t n = info_.pixels_per_column;
+  bool used = false;
+  for (std::uint32_t c = 0; c < fmt_.columns_per_packet; ++c) {
+    const ColumnFields col = view.column(c);
+    const std::uint32_t m = col.measurement_id;
+    if (received_[m] != 0) {
+      counters_.count(hal::LidarDrop::kOutOfOrder);  // duplicate column
+      continue;
+    }
+    received_[m] = 1;
+    used = true;
+    if (in_window(m)) {
+      ++received_count_;
+    }
+    if (!have_first_ts_) {
+      have_first_ts_ = true;
+      first_ts_ns_ = col.timestamp_ns;
+      s.meta.sensor_time_ns = static_cast<std::int64_t>(col.timestamp_ns & 0x7FFFFFFFFFFFFFFFULL);
+    }
+    const std::uint64_t dt = col.timestamp_ns > first_ts_ns_ ? col.timestamp_ns - first_ts_ns_ : 0;
+    const std::uint32_t t_off = dt > 0xFFFFFFFFULL ? 0xFFFFFFFFU : static_cast<std::uint32_t>(dt);
+    const std::size_t base = static_cast<std::size_t>(m) * n;
+    if (!col.valid) {
+      counters_.count(hal::LidarDrop::kInvalidColumn);
+      for (std::uint32_t r = 0; r < n; ++r) {
+        s.set_invalid(base + r, t_off);
+      }
+      continue;
+    }
+    for (std::uint32_t b = 0; b < n; ++b) {
+      const PixelFields px = view.pixel(c, b);
+      const std::size_t i = base + order_.ring_of_beam[b];
+      if (px.range_mm == 0) {
+        s.set_invalid(i, t_off);
+        continue;
+      }
+      s.set_point(i, point_m(b, m, px.range_mm), static_cast<float>(px.range_mm) * 1e-3F, px.reflectivity, t_off);
+    }
+  }
+  if (used) {
+    ++packets_;
+    ++counters_.packets_decoded;
+  }
+  if (received_count_ == window_columns_) {
+    if (finished) {
+      // Two scans ended by one packet only when the window is a single packet wide: keep the
+      // newer one in progress; it ends with the next frame change.
+      return true;
+    }
+    finish_scan();
+    finished = true;
+  }
+  return finished;
+}
+
+}  // namespace saflip::drivers::ouster
