@@ -4,4 +4,11 @@ saflip_add_library(NAME saflip_core REALTIME
   SOURCES
     src/frames.cpp
     src/organised_index.cpp
+    src/planner_params.cpp
+    src/view_step.cpp
+    src/horizon.cpp
+    src/surface_filter.cpp
+    src/safety.cpp
+    src/mission.cpp
+    src/planner.cpp
   DEPENDS Eigen3::Eigen)

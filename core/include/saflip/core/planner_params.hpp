@@ -1,0 +1,109 @@
+#pragma once
+// Parameters of the planner, the surface-of-interest filter, the mission and safety (DESIGN 4, 8),
+// with the paper's defaults. Plain data: files are read and validated outside core
+// (rt_loop/config); core re-checks the ranges it relies on with `check()` and refuses to run on
+// values that would break an equation (division by zero, an empty cone) rather than trusting.
+//
+// Units: metres, radians, nanoseconds inside; files use degrees and seconds (DESIGN 3).
+// All functions: no allocation, O(1) or O(geofence vertices), pure, any thread.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <numbers>
+
+namespace saflip::core {
+
+inline constexpr double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
+inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+/// Longest horizon a planner is sized for; N is validated against it.
+inline constexpr std::uint32_t kMaxHorizon = 64;
+
+/// The view-pose step (DESIGN 4.1, 4.2).
+struct ViewParams {
+  double d_view_m = 20.0;                   // viewing distance to hold
+  double hfov_rad = deg_to_rad(69.4);       // alpha
+  double vfov_rad = deg_to_rad(45.0);       // beta
+  double gamma_h = 0.8;                     // horizontal overlap, in (0, 1)
+  double gamma_v = 0.8;                     // vertical overlap, in (0, 1)
+  std::uint32_t horizon = 5;                // N, 1..kMaxHorizon
+  double camera_yaw_rad = 0.0;              // psi_cam: camera yaw in base_link (calibration)
+};
+
+enum class FilterMode : std::uint8_t {
+  kNone,  // the paper's raw behaviour: every finite point is surface
+  kCone,  // view cone + range + ground band (DESIGN 4.3)
+};
+
+/// Surface of interest (DESIGN 4.3).
+struct FilterParams {
+  FilterMode mode = FilterMode::kCone;
+  double margin_rad = deg_to_rad(5.0);  // added to alpha/2 and beta/2
+  double range_min_m = 0.5;
+  double range_max_m = 100.0;
+  // Ground rejection: points lower than (vehicle z - ground_band_m) are not surface. 0 = off.
+  // The band starts below the lowest point a vertical face can show inside the default cone at
+  // d_view (20 m x tan(27.5 deg) = 10.4 m would cut the face) - so the default is off and
+  // missions over a bench floor set it (e.g. 8 m).
+  double ground_band_m = 0.0;
+};
+
+/// What the mission does when no point of the surface of interest is left (DESIGN 4.3, 4.4).
+enum class NoSurfaceAction : std::uint8_t {
+  kHoldThenResume,  // HOLD; resume when a surface is seen again; RETURN after hold_timeout
+  kReturn,          // HOLD for one cycle (the event is logged), then RETURN
+};
+
+struct MissionParams {
+  double locality_radius_m = 0.0;     // landmark reached within this; 0 = half a horizontal step
+  double return_tolerance_m = 0.5;    // RETURN is done within this of the start position
+  NoSurfaceAction on_no_surface = NoSurfaceAction::kHoldThenResume;
+};
+
+/// Geofence: a polygon in x-y (map) and a z band. No vertices = no horizontal fence.
+struct Geofence {
+  static constexpr std::uint32_t kMaxVertices = 32;
+  std::array<Eigen::Vector2d, kMaxVertices> vertices_map_m{};
+  std::uint32_t vertex_count = 0;
+  double z_min_m = -1.0e9;
+  double z_max_m = 1.0e9;
+
+  /// True when p lies inside the polygon (even-odd rule; edges count as inside) and the z band.
+  /// O(vertices).
+  [[nodiscard]] bool contains(const Eigen::Vector3d& p_map_m) const;
+};
+
+struct SafetyParams {
+  double clearance_min_m = 5.0;
+  double step_max_m = 15.0;
+  std::int64_t lidar_max_age_ns = 500'000'000;  // 0.5 s: a few scans at 10-20 Hz
+  std::int64_t imu_max_age_ns = 100'000'000;
+  std::int64_t pose_max_age_ns = 100'000'000;
+  std::int64_t hold_timeout_ns = 10'000'000'000;
+  Geofence geofence{};
+};
+
+struct PlannerParams {
+  ViewParams view{};
+  FilterParams filter{};
+  MissionParams mission{};
+  SafetyParams safety{};
+};
+
+/// First parameter core cannot run with, or kOk. Loaders give people the full message; core only
+/// needs to refuse.
+enum class ParamsCheck : std::uint8_t {
+  kOk,
+  kBadViewDistance,    // d_view must be > clearance_min and finite
+  kBadFov,             // alpha, beta in (0, pi)
+  kBadOverlap,         // gamma in (0, 1)
+  kBadHorizon,         // 1..kMaxHorizon
+  kBadFilter,          // margin >= 0, cone half-angles < pi/2, 0 <= range_min < range_max, band >= 0
+  kBadMission,         // locality >= 0, return tolerance > 0
+  kBadSafety,          // clearance > 0, step_max > 0, ages and timeout > 0, z_min < z_max
+};
+[[nodiscard]] ParamsCheck check(const PlannerParams& p);
+[[nodiscard]] const char* to_string(ParamsCheck c);
+
+}  // namespace saflip::core

@@ -1,0 +1,118 @@
+#pragma once
+// One view-pose step of the planner (DESIGN 4.1), exactly as the design writes it:
+//
+//   p_nn  = nearest surface point to x;  d = |p_nn - x|
+//   nu_x  = (p_nn - x) / d
+//   nu_y  = normalize(up x nu_x)   -- kept from the previous step (or the camera heading's left
+//           vector on the first step) when |up x nu_x| < 1e-3: the nearest point is straight above
+//           or below and up x nu_x has no direction. The paper and the original code leave it
+//           unnormalised, which stalls the vehicle on steep faces.
+//   nu_z  = nu_x x nu_y
+//   d_hov = 2 tan(alpha/2) d (1 - gamma_H),  d_vov = 2 tan(beta/2) d (1 - gamma_V),  d_insp = d - d_view
+//   x_ref = x + nu_x d_insp + s_h nu_y d_hov + s_v nu_z d_vov
+//   psi_ref = atan2(nu'_x.y, nu'_x.x) - psi_cam, nu'_x re-evaluated at x_ref (nearest point to
+//           x_ref); when nu'_x is (nearly) vertical its heading is undefined and the start yaw is kept.
+//
+// The signs s_h, s_v come from a SignRule: fixed (the paper: s_h = s_v = +1; tests), or steering
+// toward a landmark in the face's tangent plane (DESIGN 4.4).
+//
+// All functions: no allocation, O(two nearest queries), pure, any thread.
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "saflip/core/nearest_source.hpp"
+#include "saflip/core/planner_params.hpp"
+#include "saflip/core/pose.hpp"
+
+namespace saflip::core {
+
+/// Below this |up x nu_x| the horizontal direction of nu_x is undefined (DESIGN 4.1).
+inline constexpr double kDegenerateCross = 1e-3;
+/// Closer than this to the nearest point, nu_x has no direction: the step refuses.
+inline constexpr double kMinSurfaceDistance_m = 1e-6;
+
+/// Signs of the horizontal and vertical terms, each in {-1, 0, +1}.
+struct Signs {
+  int h = 1;
+  int v = 0;
+};
+
+enum class StepStatus : std::uint8_t {
+  kOk,
+  kNoSurface,  // the surface of interest is empty
+  kOnSurface,  // x lies on a surface point: nu_x is undefined
+};
+[[nodiscard]] const char* to_string(StepStatus s);
+
+/// The frame the surface defines at a point (steps 1 and 2).
+struct SurfaceFrame {
+  Eigen::Vector3d p_nn_map_m = Eigen::Vector3d::Zero();
+  double d_m = 0.0;
+  Eigen::Vector3d nu_x = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d nu_y = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d nu_z = Eigen::Vector3d::UnitZ();
+  bool nu_y_kept = false;  // degenerate up x nu_x: nu_y is the fallback
+};
+
+/// Steps 1-2 at x. `fallback_nu_y` is used when up x nu_x is degenerate (it is projected to be
+/// orthogonal to nu_x and normalised; if that too is degenerate, any horizontal unit vector is used).
+StepStatus surface_frame(const NearestSource& surface, const Eigen::Vector3d& x_map_m,
+                         const Eigen::Vector3d& fallback_nu_y, SurfaceFrame& out);
+
+/// How the mission chooses the signs (DESIGN 4.4).
+struct SignRule {
+  enum class Kind : std::uint8_t { kFixed, kTowardTarget };
+  Kind kind = Kind::kFixed;
+  Signs fixed{};
+  Eigen::Vector3d target_map_m = Eigen::Vector3d::Zero();  // landmark W_j (kTowardTarget)
+  double locality_radius_m = 0.0;                          // 0 = half a horizontal step
+
+  static SignRule fixed_signs(int s_h, int s_v) { return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0}; }
+  static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
+    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m};
+  }
+};
+
+/// The landmark rule of DESIGN 4.4, from x with the frame (nu_y, nu_z) and step sizes:
+/// offsets h = nu_y.(W - x), v = nu_z.(W - x) (the depth along nu_x is ignored: the landmark came
+/// from an old model);
+///   |h| > d_hov/2            -> s_h = sign(h), s_v = 0   (horizontal sweep)
+///   else |v| > d_vov/2       -> s_h = 0, s_v = sign(v)   (vertical overlap switch)
+///   else                     -> s_h = s_v = 0
+/// `reached` when |h| and |v| are both within the locality radius, or when no whole step can bring
+/// the vehicle closer (both signs zero) - otherwise a locality radius below half a step would hold
+/// the vehicle in front of its landmark for ever.
+struct SignDecision {
+  Signs signs{};
+  bool reached = false;
+  double offset_h_m = 0.0;
+  double offset_v_m = 0.0;
+};
+SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, const SurfaceFrame& frame,
+                          double d_hov_m, double d_vov_m);
+
+/// Everything one step computed: the tests pin each term.
+struct ViewStep {
+  StepStatus status = StepStatus::kNoSurface;
+  ViewPose start{};
+  SurfaceFrame frame{};
+  double d_hov_m = 0.0;
+  double d_vov_m = 0.0;
+  double d_insp_m = 0.0;
+  SignDecision decision{};
+  ViewPose ref{};
+  Eigen::Vector3d p_nn_ref_map_m = Eigen::Vector3d::Zero();  // nearest point to x_ref (yaw)
+  bool yaw_kept = false;  // nu'_x was vertical: ref yaw = start yaw
+};
+
+/// Step overlap lengths at distance d (step 3).
+[[nodiscard]] double horizontal_step_m(const ViewParams& p, double d_m);
+[[nodiscard]] double vertical_step_m(const ViewParams& p, double d_m);
+
+/// One full step 4.1 from `start`. `prev_nu_y` = the previous step's nu_y, or nullptr on the first
+/// step (then the camera heading's left vector, yaw start.yaw_rad + psi_cam, is the fallback).
+ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Eigen::Vector3d* prev_nu_y,
+                   const SignRule& rule, const ViewParams& params);
+
+}  // namespace saflip::core

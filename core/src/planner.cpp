@@ -1,0 +1,27 @@
+#include "saflip/core/planner.hpp"
+
+namespace saflip::core {
+
+bool Planner::init(const PlannerParams& params, const MissionRoute& route, std::uint32_t max_points,
+                   std::uint32_t max_rings) {
+  params_ = params;
+  refused_scans_ = 0;
+  return mission_.init(route, params) && scan_.init(max_points) && surface_index_.init(max_points, max_rings) &&
+         all_index_.init(max_points, max_rings);
+}
+
+const MissionOutput& Planner::cycle(const ScanView& scan, const MissionInput& in) {
+  bool ok = scan_.process(scan.points_sensor, scan.rings, scan.columns, scan.T_map_sensor, in.vehicle,
+                          params_.view, params_.filter);
+  // A refused scan leaves both sets empty, and an index refusing a layout is empty too.
+  ok = surface_index_.rebuild(scan_.surface_map(), scan_.rings(), scan_.columns()) && ok;
+  ok = all_index_.rebuild(scan_.all_map(), scan_.rings(), scan_.columns()) && ok;
+  if (!ok) {
+    ++refused_scans_;
+  }
+  const OrganisedSource surface(surface_index_, scan_.surface_map());
+  const OrganisedSource all(all_index_, scan_.all_map());
+  return mission_.update(in, surface, all);
+}
+
+}  // namespace saflip::core

@@ -1,0 +1,173 @@
+// DESIGN 4.3: the surface of interest, and the scan processing that applies it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "saflip/core/horizon.hpp"
+#include "saflip/core/surface_filter.hpp"
+#include "scene.hpp"
+
+namespace saflip {
+namespace {
+
+using core::FilterMode;
+using core::FilterParams;
+using core::ScanProcessor;
+using core::ViewParams;
+using core::ViewPose;
+using Eigen::Vector3d;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A bench: floor z = 0 from x = -40 to the toe of the face, face x = 20 rising to z = 40.
+test::Scene bench() {
+  return test::join(test::plane_z(0.0F, -40.0F, 19.5F, -30.0F, 30.0F, 0.5F),
+                    test::plane_x(20.0F, -30.0F, 30.0F, 0.0F, 40.0F, 0.5F));
+}
+
+struct Processed {
+  ScanProcessor scan;
+  core::OrganisedIndex index;
+};
+
+// Runs scan processing in map (identity transform) and indexes the surface of interest.
+void process(Processed& p, const test::Scene& s, const ViewPose& vehicle, const FilterParams& f) {
+  ASSERT_TRUE(p.scan.init(static_cast<std::uint32_t>(s.points.size())));
+  ASSERT_TRUE(p.index.init(static_cast<std::uint32_t>(s.points.size()), s.rings));
+  ASSERT_TRUE(p.scan.process(s.points, s.rings, s.columns, core::Transform::Identity(), vehicle, ViewParams{}, f));
+  ASSERT_TRUE(p.index.rebuild(p.scan.surface_map(), s.rings, s.columns));
+}
+
+TEST(SurfaceFilter, GivenVehicle10mAboveBenchFloor20mFromFace_WhenFilterNone_ThenNearestIsTheFloor) {
+  const test::Scene s = bench();
+  const ViewPose vehicle{Vector3d(0, 0, 10), 0.0};
+  FilterParams f;
+  f.mode = FilterMode::kNone;
+  Processed p;
+  process(p, s, vehicle, f);
+  EXPECT_EQ(p.scan.kept_points(), p.scan.finite_points());
+  const core::OrganisedSource src(p.index, p.scan.surface_map());
+  const core::ViewStep step = core::view_step(src, vehicle, nullptr, core::SignRule::fixed_signs(1, 0), ViewParams{});
+  ASSERT_EQ(step.status, core::StepStatus::kOk);
+  EXPECT_NEAR(step.frame.p_nn_map_m.z(), 0.0, 1e-6);  // the floor straight below
+  EXPECT_NEAR(step.frame.d_m, 10.0, 1e-6);
+}
+
+TEST(SurfaceFilter, GivenVehicle10mAboveBenchFloor20mFromFace_WhenFilterCone_ThenNearestIsOnTheFace) {
+  const test::Scene s = bench();
+  const ViewPose vehicle{Vector3d(0, 0, 10), 0.0};
+  for (const double band_m : {0.0, 8.0}) {
+    FilterParams f;  // cone, default margins
+    f.ground_band_m = band_m;
+    Processed p;
+    process(p, s, vehicle, f);
+    EXPECT_LT(p.scan.kept_points(), p.scan.finite_points());
+    const core::OrganisedSource src(p.index, p.scan.surface_map());
+    const core::ViewStep step = core::view_step(src, vehicle, nullptr, core::SignRule::fixed_signs(1, 0), ViewParams{});
+    ASSERT_EQ(step.status, core::StepStatus::kOk) << band_m;
+    EXPECT_NEAR(step.frame.p_nn_map_m.x(), 20.0, 1e-6) << band_m;  // on the face
+    EXPECT_NEAR(step.frame.d_m, 20.0, 1e-6) << band_m;
+    EXPECT_NEAR(step.d_insp_m, 0.0, 1e-6) << band_m;
+  }
+}
+
+TEST(SurfaceFilter, GivenGroundBand_WhenProcessing_ThenPointsLowerThanTheBandAreRejected) {
+  const test::Scene s = bench();
+  const ViewPose vehicle{Vector3d(0, 0, 10), 0.0};
+  FilterParams f;
+  f.ground_band_m = 8.0;
+  Processed p;
+  process(p, s, vehicle, f);
+  for (const Eigen::Vector3f& q : p.scan.surface_map()) {
+    if (std::isfinite(q.x())) {
+      EXPECT_GE(q.z(), 2.0F - 1e-5F);
+    }
+  }
+}
+
+TEST(SurfaceFilter, GivenVehicleFacingAway_WhenFilterCone_ThenTheStepSaysNoSurface) {
+  const test::Scene s = bench();
+  const ViewPose vehicle{Vector3d(0, 0, 10), std::numbers::pi};  // looking at -x, at nothing
+  FilterParams f;
+  f.ground_band_m = 8.0;  // the floor behind is under the band
+  Processed p;
+  process(p, s, vehicle, f);
+  EXPECT_EQ(p.scan.kept_points(), 0U);
+  const core::OrganisedSource src(p.index, p.scan.surface_map());
+  core::Horizon h;
+  EXPECT_EQ(core::plan_horizon(src, vehicle, core::SignRule::fixed_signs(1, 0), ViewParams{}, h),
+            core::StepStatus::kNoSurface);
+}
+
+TEST(SurfaceFilter, GivenPointsAroundTheCone_WhenTesting_ThenOnlyThoseInsideAngleAndRangeAreKept) {
+  const ViewParams v;
+  FilterParams f;
+  f.range_min_m = 1.0;
+  f.range_max_m = 50.0;
+  const core::SurfaceFilter sf = core::SurfaceFilter::from(f, v);
+  const Eigen::Vector2f h(1.0F, 0.0F);
+  auto at = [](double range, double az_deg, double el_deg) {
+    return Eigen::Vector3f(static_cast<float>(range * std::cos(el_deg * kDeg) * std::cos(az_deg * kDeg)),
+                           static_cast<float>(range * std::cos(el_deg * kDeg) * std::sin(az_deg * kDeg)),
+                           static_cast<float>(range * std::sin(el_deg * kDeg)));
+  };
+  const double half_h = 69.4 / 2 + 5;  // 39.7 deg
+  const double half_v = 45.0 / 2 + 5;  // 27.5 deg
+  EXPECT_TRUE(sf.keep(at(20, 0, 0), h));
+  EXPECT_TRUE(sf.keep(at(20, half_h - 0.5, 0), h));
+  EXPECT_TRUE(sf.keep(at(20, -(half_h - 0.5), 0), h));
+  EXPECT_FALSE(sf.keep(at(20, half_h + 0.5, 0), h));
+  EXPECT_FALSE(sf.keep(at(20, 180, 0), h));
+  EXPECT_TRUE(sf.keep(at(20, 0, half_v - 0.5), h));
+  EXPECT_FALSE(sf.keep(at(20, 0, half_v + 0.5), h));
+  EXPECT_FALSE(sf.keep(at(20, 0, -(half_v + 0.5)), h));
+  EXPECT_FALSE(sf.keep(at(0.5, 0, 0), h));
+  EXPECT_FALSE(sf.keep(at(51, 0, 0), h));
+  EXPECT_TRUE(sf.keep(at(49, 0, 0), h));
+}
+
+TEST(ScanProcessor, GivenSensorFramePointsAndATransform_WhenProcessing_ThenAllPointsAreInMapAndRejectsAreNaN) {
+  // Sensor 2 m up, yawed 90 deg left: sensor +x is map +y.
+  const core::Transform T_map_sensor =
+      core::make_transform(Vector3d(0, 0, 2), Eigen::Quaterniond(Eigen::AngleAxisd(90 * kDeg, Vector3d::UnitZ())));
+  const float nan = std::nanf("");
+  const std::vector<Eigen::Vector3f> sensor = {
+      {20, 0, 0},       // -> map (0, 20, 2): in front of a vehicle facing +y
+      {-20, 0, 0},      // -> map (0, -20, 2): behind
+      {nan, nan, nan},  // no return
+      {0, -20, 0},      // -> map (20, 0, 2): to the right
+  };
+  ScanProcessor scan;
+  ASSERT_TRUE(scan.init(4));
+  const ViewPose vehicle{Vector3d(0, 0, 2), 90 * kDeg};
+  ASSERT_TRUE(scan.process(sensor, 2, 2, T_map_sensor, vehicle, ViewParams{}, FilterParams{}));
+  const auto all = scan.all_map();
+  const auto surf = scan.surface_map();
+  ASSERT_EQ(all.size(), 4U);
+  EXPECT_TRUE(all[0].isApprox(Eigen::Vector3f(0, 20, 2), 1e-5F));
+  EXPECT_TRUE(all[1].isApprox(Eigen::Vector3f(0, -20, 2), 1e-5F));
+  EXPECT_TRUE(std::isnan(all[2].x()));
+  EXPECT_TRUE(all[3].isApprox(Eigen::Vector3f(20, 0, 2), 1e-5F));
+  EXPECT_TRUE(surf[0].isApprox(all[0]));
+  EXPECT_TRUE(std::isnan(surf[1].x()));
+  EXPECT_TRUE(std::isnan(surf[2].x()));
+  EXPECT_TRUE(std::isnan(surf[3].x()));
+  EXPECT_EQ(scan.finite_points(), 3U);
+  EXPECT_EQ(scan.kept_points(), 1U);
+}
+
+TEST(ScanProcessor, GivenScanLargerThanCapacityOrWrongLayout_WhenProcessing_ThenRefusedAndCounted) {
+  ScanProcessor scan;
+  ASSERT_TRUE(scan.init(4));
+  const std::vector<Eigen::Vector3f> five(5, Eigen::Vector3f(1, 0, 0));
+  EXPECT_FALSE(scan.process(five, 1, 5, core::Transform::Identity(), ViewPose{}, ViewParams{}, FilterParams{}));
+  EXPECT_FALSE(scan.process(std::span(five).first(4), 3, 1, core::Transform::Identity(), ViewPose{}, ViewParams{},
+                            FilterParams{}));
+  EXPECT_EQ(scan.refused_scans(), 2U);
+  EXPECT_TRUE(scan.all_map().empty());
+  EXPECT_FALSE(ScanProcessor{}.init(0));
+}
+
+}  // namespace
+}  // namespace saflip
