@@ -4,3 +4,11 @@ saflip_add_test(NAME test_lidar_golden
   SOURCES test_velodyne_golden.cpp test_ouster_golden.cpp
   LIBS saflip_drivers_velodyne saflip_drivers_ouster saflip_drivers_ouster_json saflip_drivers_pcap
   LABELS golden)
+
+saflip_add_test(NAME test_velodyne_codec
+  SOURCES test_velodyne_codec.cpp
+  LIBS saflip_drivers_velodyne saflip_test_support)
+
+saflip_add_test(NAME test_ouster_codec
+  SOURCES test_ouster_codec.cpp
+  LIBS saflip_drivers_ouster saflip_drivers_ouster_json saflip_test_support)

@@ -126,6 +126,35 @@ TEST(VelodyneGolden, GivenEinridePacket_WhenDecoded_ThenAzimuthTimestampAndModes
   }
 }
 
+TEST(VelodyneGolden, GivenEinridePacket_WhenAssembled_ThenFirstFiringLiesAtTheBlockAzimuth) {
+  const auto file = load(lidar_data("velodyne/einride-vlp16-packet.bin"));
+  v::Packet pkt;
+  LidarDrop why{};
+  ASSERT_TRUE(v::decode_packet(file, v::Model::kVlp16, pkt, why));
+  v::ScanAssembler a;
+  ASSERT_TRUE(a.init({v::Model::kVlp16}));
+  a.add(pkt, 0);
+  ASSERT_TRUE(a.flush());
+  const auto& s = a.completed();
+  EXPECT_EQ(s.columns(), 24U);
+  EXPECT_EQ(s.meta.sensor_time_ns, 0x9EEA6B9BLL * 1000);
+  std::size_t checked = 0;
+  for (std::uint32_t ring = 0; ring < 16; ++ring) {
+    const std::size_t i = s.index(ring, 0);
+    if (s.valid()[i] == 0) {
+      continue;
+    }
+    const Eigen::Vector3f p = s.xyz_m()[i];
+    double az_deg = static_cast<double>(std::atan2(-p.y(), p.x())) * 180.0 / 3.14159265358979323846;
+    az_deg += az_deg < 0 ? 360.0 : 0.0;
+    // 103.42 deg plus at most 15 lasers x 2.304 us of rotation (0.2 deg at 600 rpm).
+    EXPECT_GE(az_deg, 103.42 - 0.006);
+    EXPECT_LE(az_deg, 103.42 + 0.22);
+    ++checked;
+  }
+  EXPECT_GT(checked, 0U);
+}
+
 TEST(VelodyneGolden, GivenEinridePacket_WhenReencoded_ThenBytesAreIdentical) {
   const auto file = load(lidar_data("velodyne/einride-vlp16-packet.bin"));
   v::Packet pkt;

@@ -201,8 +201,11 @@ bool ScanAssembler::add(const Packet& pkt, std::int64_t t_recv_ns) {
           s->set_invalid(i, t_off);
           continue;
         }
+        // The block azimuth is that of its first firing: advance by the time since then only.
+        const std::uint32_t in_block_ns = firing_offset_ns(0, seq, l);
         const std::int32_t az = static_cast<std::int32_t>(
-            (pkt.blocks[b].azimuth_cdeg + static_cast<std::int32_t>(std::lround(rate * (t_ns)))) % kAzimuthUnitsPerRev);
+            (pkt.blocks[b].azimuth_cdeg + static_cast<std::int32_t>(std::lround(rate * in_block_ns))) %
+            kAzimuthUnitsPerRev);
         const float r = static_cast<float>(d) * kDistanceUnitM;
         const float rxy = r * cos_vert_[l];
         const auto ai = static_cast<std::size_t>(az);
