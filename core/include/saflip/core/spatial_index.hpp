@@ -64,7 +64,8 @@ class OrganisedIndex {
   /// thread concurrently with each other, never with rebuild.
   bool nearest(const Eigen::Vector3f& query, Neighbour& out) const;
 
-  /// True when some point lies within `radius_m` of `query` (distance <= radius). Stops at the
+  /// True when some point lies within `radius_m` of `query` (distance <= radius; a negative or
+  /// non-finite radius finds nothing). Stops at the
   /// first such point. No allocation.
   [[nodiscard]] bool any_within(const Eigen::Vector3f& query, float radius_m) const;
 
@@ -85,6 +86,8 @@ class OrganisedIndex {
     std::uint32_t leaves_r = 0, leaves_c = 0;         // padded to powers of two
   };
   static Layout make_layout(std::uint32_t rings, std::uint32_t columns);
+  static std::uint32_t build_leaves_generic(const Eigen::Vector3f* p, const Layout& l, Box3f* leaf_boxes);
+  static std::uint32_t build_leaves_four_rings(const Eigen::Vector3f* p, const Layout& l, Box3f* leaf_boxes);
   void clear();
   void scan_leaf(std::uint32_t leaf, const Eigen::Vector3f& q, Neighbour& best) const;
   [[nodiscard]] bool leaf_any_within(std::uint32_t leaf, const Eigen::Vector3f& q, float r2) const;
