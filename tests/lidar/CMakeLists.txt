@@ -12,3 +12,7 @@ saflip_add_test(NAME test_velodyne_codec
 saflip_add_test(NAME test_ouster_codec
   SOURCES test_ouster_codec.cpp
   LIBS saflip_drivers_ouster saflip_drivers_ouster_json saflip_test_support)
+
+saflip_add_test(NAME test_pcap_reader
+  SOURCES test_pcap_reader.cpp
+  LIBS saflip_drivers_pcap saflip_test_support)
