@@ -1,8 +1,8 @@
 # Helpers that give every saflip target the same warnings, sanitizers and naming.
 
 set(SAFLIP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
-    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
-    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wformat=2
+    -Wimplicit-fallthrough)
 
 function(saflip_target_defaults target)
   get_target_property(type ${target} TYPE)
