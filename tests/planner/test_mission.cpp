@@ -1,0 +1,296 @@
+// DESIGN 4.4 and 4.5 in the loop: an ideal vehicle (it lands exactly on each reference) flies the
+// whole planner cycle - scan processing, both indexes, horizon, mission, safety - over scenes built
+// here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "saflip/core/planner.hpp"
+#include "scene.hpp"
+
+namespace saflip {
+namespace {
+
+using core::EventReason;
+using core::MissionRoute;
+using core::MissionState;
+using core::Planner;
+using core::PlannerParams;
+using core::ViewPose;
+using Eigen::Vector3d;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+MissionRoute route(std::initializer_list<Vector3d> w) {
+  MissionRoute r;
+  for (const Vector3d& p : w) {
+    r.add(p);
+  }
+  return r;
+}
+
+void init(Planner& planner, const PlannerParams& params, const MissionRoute& r, const test::Scene& s) {
+  ASSERT_TRUE(planner.init(params, r, static_cast<std::uint32_t>(s.points.size()), s.rings));
+}
+
+std::vector<EventReason> reasons(const test::Flight& f) {
+  std::vector<EventReason> out;
+  for (const auto& e : f.events) {
+    out.push_back(e.reason);
+  }
+  return out;
+}
+
+// The landmarks of a 2-row inspection, drawn on the plane x = 20.
+MissionRoute two_rows() {
+  return route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -10), Vector3d(20, 0, -10)});
+}
+
+TEST(Mission, GivenPlaneWallWithFourLandmarksOnTwoRows_WhenFlown_ThenSweepsOneVerticalSwitchLandmarksInOrderReturnDone) {
+  const test::Scene wall = test::plane_x(20.0F, -40.0F, 80.0F, -30.0F, 30.0F, 0.5F);
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, two_rows(), wall);
+  const ViewPose start{Vector3d(0, -20, 0), 0.0};
+  const test::Flight f = test::fly(*planner, wall, start, 200);
+
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  EXPECT_EQ(f.events.front().reason, EventReason::kStarted);
+  EXPECT_EQ(f.events.back().reason, EventReason::kReturnComplete);
+  EXPECT_EQ(test::count_events(f, EventReason::kFirstLandmarkReached), 1);
+  EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);
+  EXPECT_EQ(test::count_events(f, EventReason::kVerticalSwitch, MissionState::kInspect), 1);
+  EXPECT_EQ(test::count_events(f, EventReason::kAllLandmarksReached), 1);
+  EXPECT_EQ(test::count_events(f, EventReason::kNoSurface), 0);
+  EXPECT_EQ(test::count_events(f, EventReason::kSafetyVeto), 0);
+  // Landmarks in order: each landmark event names the next target, 1, 2, 3, then RETURN.
+  std::vector<std::uint32_t> targets;
+  for (const auto& e : f.events) {
+    if (e.reason == EventReason::kFirstLandmarkReached || e.reason == EventReason::kLandmarkReached) {
+      targets.push_back(e.landmark);
+    }
+  }
+  EXPECT_EQ(targets, (std::vector<std::uint32_t>{1, 2, 3, 4}));
+  // The vertical switch happens between W2 and W3 (target index 2).
+  for (const auto& e : f.events) {
+    if (e.reason == EventReason::kVerticalSwitch && e.state == MissionState::kInspect) {
+      EXPECT_EQ(e.landmark, 2U);
+    }
+  }
+  // The sweeps pass each landmark tangentially: some pose within half a step of each.
+  const double half_step = 2.0 * std::tan(69.4 * kDeg / 2.0) * 20.0 * 0.2 / 2.0;
+  for (std::uint32_t j = 0; j < 4; ++j) {
+    const Vector3d w = two_rows().waypoints_map_m[j];
+    double best = 1e9;
+    for (const ViewPose& p : f.path) {
+      best = std::min(best, std::hypot(p.p_map_m.y() - w.y(), p.p_map_m.z() - w.z()));
+    }
+    EXPECT_LE(best, half_step + 1e-6) << "landmark " << j;
+  }
+  // Viewing distance held on the plane, and the vehicle is back at the start.
+  for (const double d : f.inspect_distance_m) {
+    EXPECT_NEAR(d, 20.0, 0.1);
+  }
+  EXPECT_LE((f.path.back().p_map_m - start.p_map_m).norm(), PlannerParams{}.mission.return_tolerance_m);
+}
+
+TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {
+  // Landmarks drawn on x = 20 (old model); the face is now at x = 30.
+  const test::Scene wall = test::plane_x(30.0F, -40.0F, 80.0F, -30.0F, 30.0F, 0.5F);
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, two_rows(), wall);
+  const test::Flight f = test::fly(*planner, wall, ViewPose{Vector3d(0, -20, 0), 0.0}, 200);
+  ASSERT_EQ(f.final_state, MissionState::kDone);
+  EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);
+  ASSERT_GT(f.inspect_distance_m.size(), 10U);
+  for (const double d : f.inspect_distance_m) {
+    EXPECT_NEAR(d, 20.0, 0.1);
+  }
+  // The inspection flew at x = 10, 20 m from the face - not at the landmarks' old stand-off x = 0.
+  for (const auto& out : f.outputs) {
+    if (out.state == MissionState::kInspect) {
+      EXPECT_NEAR(out.reference.p_map_m.x(), 10.0, 0.1);
+    }
+  }
+}
+
+TEST(Mission, GivenExternalCorner_WhenTheSecondLandmarkIsOnTheOtherFace_ThenTheVehicleTurnsTheCornerAndReturns) {
+  // Rock fills x >= 0, y >= 0; face A x = 0, face B y = 0.
+  const test::Scene corner = test::join(test::plane_x(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F),
+                                        test::plane_y(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F));
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, route({Vector3d(0, 20, 0), Vector3d(30, 0, 0)}), corner);
+  const test::Flight f = test::fly(*planner, corner, ViewPose{Vector3d(-20, 30, 0), 0.0}, 200);
+  ASSERT_EQ(f.final_state, MissionState::kDone);
+  EXPECT_EQ(test::count_events(f, EventReason::kFirstLandmarkReached), 1);
+  EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 1);
+  // Where W2 was reached the vehicle faced face B from 20 m.
+  bool checked = false;
+  for (std::size_t k = 0; k < f.outputs.size(); ++k) {
+    if (f.outputs[k].state == MissionState::kReturn && k > 0 && f.outputs[k - 1].state == MissionState::kInspect) {
+      const ViewPose& at = f.path[k];
+      EXPECT_NEAR(at.yaw_rad, 90.0 * kDeg, 2.0 * kDeg);
+      EXPECT_NEAR(at.p_map_m.y(), -20.0, 0.1);
+      EXPECT_NEAR(at.p_map_m.x(), 30.0, 3.0);
+      checked = true;
+    }
+  }
+  EXPECT_TRUE(checked);
+  for (const ViewPose& p : f.path) {  // never inside the rock, never closer than clearance
+    EXPECT_FALSE(p.p_map_m.x() > -5.0 && p.p_map_m.y() > -5.0) << p.p_map_m.transpose();
+  }
+}
+
+// A wall with a 30 m gap in front of the vehicle; range_max keeps the gap's edges (25 m away)
+// out of the surface of interest.
+test::Scene gap_wall() {
+  return test::join(test::plane_x(20.0F, -60.0F, -15.0F, -10.0F, 10.0F, 0.5F),
+                    test::plane_x(20.0F, 15.0F, 60.0F, -10.0F, 10.0F, 0.5F));
+}
+PlannerParams gap_params(core::NoSurfaceAction action) {
+  PlannerParams p;
+  p.filter.range_max_m = 24.0;
+  p.mission.on_no_surface = action;
+  p.safety.hold_timeout_ns = 2'000'000'000;  // 20 cycles
+  return p;
+}
+
+TEST(Mission, GivenGapAndOnNoSurfaceReturn_WhenNoSurfaceIsSeen_ThenHoldThenReturnThenDone) {
+  const test::Scene s = gap_wall();
+  auto planner = std::make_unique<Planner>();
+  init(*planner, gap_params(core::NoSurfaceAction::kReturn), route({Vector3d(20, 40, 0)}), s);
+  const test::Flight f = test::fly(*planner, s, ViewPose{Vector3d(0, 0, 0), 0.0}, 50);
+  EXPECT_EQ(reasons(f), (std::vector<EventReason>{EventReason::kStarted, EventReason::kNoSurface,
+                                                  EventReason::kNoSurfaceReturn, EventReason::kReturnComplete}));
+  EXPECT_EQ(f.final_state, MissionState::kDone);
+  EXPECT_EQ(f.outputs[0].state, MissionState::kHold);
+  EXPECT_EQ(f.outputs[0].surface, core::StepStatus::kNoSurface);
+  EXPECT_TRUE(f.outputs[0].has_reference);  // hover in place
+  EXPECT_EQ(f.outputs[0].reference.p_map_m, Vector3d::Zero());
+}
+
+const test::Scene* gap_then_filled(int cycle) {
+  static const test::Scene gap = gap_wall();
+  static const test::Scene filled = test::plane_x(20.0F, -60.0F, 60.0F, -10.0F, 10.0F, 0.5F);
+  return cycle < 5 ? &gap : &filled;
+}
+
+TEST(Mission, GivenGapAndHoldThenResume_WhenTheSurfaceComesBack_ThenTheMissionResumes) {
+  const test::Scene& s = *gap_then_filled(0);
+  auto planner = std::make_unique<Planner>();
+  // Sized for the larger scene: a scan over capacity is refused (and counted) as no surface.
+  init(*planner, gap_params(core::NoSurfaceAction::kHoldThenResume), route({Vector3d(20, 40, 0)}),
+       *gap_then_filled(5));
+  const test::Flight f = test::fly(*planner, s, ViewPose{Vector3d(0, 0, 0), 0.0}, 100, gap_then_filled);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(f.outputs[static_cast<std::size_t>(k)].state, MissionState::kHold) << k;
+  }
+  EXPECT_EQ(f.outputs[5].state, MissionState::kTransit) << core::to_string(f.outputs[5].verdict.reason) << " " << core::to_string(f.outputs[5].surface);
+  const auto r = reasons(f);
+  ASSERT_GE(r.size(), 3U);
+  EXPECT_EQ(r[1], EventReason::kNoSurface);
+  EXPECT_EQ(r[2], EventReason::kResumed);
+  EXPECT_EQ(f.events[2].t_ns, 5 * test::kCycle_ns);
+  EXPECT_EQ(f.final_state, MissionState::kDone);
+  EXPECT_EQ(test::count_events(f, EventReason::kHoldTimeout), 0);
+  EXPECT_EQ(planner->refused_scans(), 0U);
+}
+
+TEST(Mission, GivenGapAndHoldThenResume_WhenTheSurfaceNeverComesBack_ThenReturnAfterHoldTimeout) {
+  const test::Scene s = gap_wall();
+  auto planner = std::make_unique<Planner>();
+  init(*planner, gap_params(core::NoSurfaceAction::kHoldThenResume), route({Vector3d(20, 40, 0)}), s);
+  const test::Flight f = test::fly(*planner, s, ViewPose{Vector3d(0, 0, 0), 0.0}, 50);
+  EXPECT_EQ(reasons(f), (std::vector<EventReason>{EventReason::kStarted, EventReason::kNoSurface,
+                                                  EventReason::kHoldTimeout, EventReason::kReturnComplete}));
+  EXPECT_EQ(f.events[2].t_ns, 20 * test::kCycle_ns);  // hold_timeout = 2 s after the hold began
+}
+
+TEST(Mission, GivenAPoleBehindTheVehicleNearTheSweep_WhenPlanning_ThenClearanceVetoHoldsWithTheReason) {
+  // The pole is outside the view cone (behind), so the planner does not see it as surface; safety
+  // checks every scan point and refuses the horizon that passes within 5 m of it.
+  const test::Scene s = test::join(test::plane_x(20.0F, -40.0F, 80.0F, -10.0F, 10.0F, 0.5F),
+                                   test::pole(-3.0F, 5.0F, -10.0F, 10.0F, 0.5F));
+  auto planner = std::make_unique<Planner>();
+  PlannerParams p;
+  init(*planner, p, route({Vector3d(20, 40, 0)}), s);
+  const test::Flight f = test::fly(*planner, s, ViewPose{Vector3d(0, -20, 0), 0.0}, 3);
+  ASSERT_GE(f.outputs.size(), 1U);
+  const core::MissionOutput& out = f.outputs[0];
+  EXPECT_EQ(out.state, MissionState::kHold);
+  EXPECT_EQ(out.verdict.reason, core::VetoReason::kClearance);
+  EXPECT_EQ(out.verdict.step, 3U);  // the 4th reference, y ~ 2.2, is 4.1 m from the pole
+  ASSERT_GE(f.events.size(), 2U);
+  EXPECT_EQ(f.events[1].reason, EventReason::kSafetyVeto);
+  EXPECT_EQ(f.events[1].veto, core::VetoReason::kClearance);
+  EXPECT_EQ(out.reference.p_map_m, Vector3d(0, -20, 0));  // holds; nothing flown toward the pole
+  // The same scene without the pole flies.
+  const test::Scene no_pole = test::plane_x(20.0F, -40.0F, 80.0F, -10.0F, 10.0F, 0.5F);
+  auto clean = std::make_unique<Planner>();
+  init(*clean, p, route({Vector3d(20, 40, 0)}), no_pole);
+  EXPECT_EQ(test::fly(*clean, no_pole, ViewPose{Vector3d(0, -20, 0), 0.0}, 1).outputs[0].state,
+            MissionState::kTransit);
+}
+
+TEST(Mission, GivenStalePose_WhenPlanning_ThenHoldThenResumeWhenFreshThenReturnAfterTimeout) {
+  const test::Scene s = test::plane_x(20.0F, -40.0F, 80.0F, -10.0F, 10.0F, 0.5F);
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, route({Vector3d(20, 40, 0)}), s);
+  const ViewPose start{Vector3d(0, -20, 0), 0.0};
+  ASSERT_TRUE(planner->mission().start(0, start));
+  core::ScanView scan{s.points, s.rings, s.columns, core::Transform::Identity()};
+  auto cycle = [&](std::int64_t t, std::int64_t pose_t) {
+    return planner->cycle(scan, core::MissionInput{t, start, core::SensorTimes{t, t, pose_t}});
+  };
+  EXPECT_EQ(cycle(1'000'000'000, 1'000'000'000).state, MissionState::kTransit);
+  const core::MissionOutput& stale = cycle(1'500'000'000, 1'000'000'000);
+  EXPECT_EQ(stale.state, MissionState::kHold);
+  EXPECT_EQ(stale.stale, core::StaleSensor::kPose);
+  EXPECT_EQ(planner->mission().events().events().back().reason, EventReason::kStaleSensor);
+  EXPECT_EQ(planner->mission().events().events().back().stale, core::StaleSensor::kPose);
+  EXPECT_EQ(cycle(1'600'000'000, 1'600'000'000).state, MissionState::kTransit);
+  EXPECT_EQ(planner->mission().events().events().back().reason, EventReason::kResumed);
+  EXPECT_EQ(cycle(2'000'000'000, 1'600'000'000).state, MissionState::kHold);
+  EXPECT_EQ(cycle(11'900'000'000, 1'600'000'000).state, MissionState::kHold);  // 9.9 s of 10
+  EXPECT_EQ(cycle(12'000'000'000, 1'600'000'000).state, MissionState::kDone);  // RETURN, already home
+  const auto ev = planner->mission().events().events();
+  EXPECT_EQ(ev[ev.size() - 2].reason, EventReason::kHoldTimeout);
+}
+
+TEST(Mission, GivenOperatorAbort_WhenPlanning_ThenAbortAndNoReference) {
+  const test::Scene s = test::plane_x(20.0F, -40.0F, 80.0F, -10.0F, 10.0F, 0.5F);
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, route({Vector3d(20, 40, 0)}), s);
+  ASSERT_TRUE(planner->mission().start(0, ViewPose{}));
+  planner->mission().abort(5);
+  const core::MissionOutput& out = planner->cycle(core::ScanView{s.points, s.rings, s.columns, {}},
+                                                  core::MissionInput{6, ViewPose{}, core::SensorTimes{6, 6, 6}});
+  EXPECT_EQ(out.state, MissionState::kAbort);
+  EXPECT_FALSE(out.has_reference);
+  EXPECT_EQ(planner->mission().events().events().back().reason, EventReason::kOperatorAbort);
+  EXPECT_FALSE(planner->mission().start(7, ViewPose{}));  // not from ABORT
+}
+
+TEST(Mission, GivenEmptyRouteOrBadParameters_WhenInit_ThenRefused) {
+  auto m = std::make_unique<core::Mission>();
+  EXPECT_FALSE(m->init(MissionRoute{}, PlannerParams{}));
+  PlannerParams bad;
+  bad.view.d_view_m = 4.0;  // <= clearance_min 5
+  EXPECT_FALSE(m->init(route({Vector3d(1, 2, 3)}), bad));
+  EXPECT_FALSE(m->start(0, ViewPose{}));
+  EXPECT_TRUE(m->init(route({Vector3d(1, 2, 3)}), PlannerParams{}));
+}
+
+TEST(EventBuffer, GivenAFullBuffer_WhenPushing_ThenTheEventIsDroppedAndCounted) {
+  auto b = std::make_unique<core::EventBuffer>();
+  for (std::uint32_t i = 0; i < core::EventBuffer::kCapacity; ++i) {
+    ASSERT_TRUE(b->push(core::MissionEvent{}));
+  }
+  EXPECT_FALSE(b->push(core::MissionEvent{}));
+  EXPECT_EQ(b->dropped(), 1U);
+  b->clear();
+  EXPECT_TRUE(b->push(core::MissionEvent{}));
+}
+
+}  // namespace
+}  // namespace saflip
