@@ -27,10 +27,18 @@ Eigen::Quaterniond normalised_or_identity(const Eigen::Quaterniond& q) {
 
 }  // namespace
 
-Eigen::Vector3d ned_to_enu(const Eigen::Vector3d& v_ned) { return {v_ned.y(), v_ned.x(), -v_ned.z()}; }
-Eigen::Vector3d enu_to_ned(const Eigen::Vector3d& v_enu) { return {v_enu.y(), v_enu.x(), -v_enu.z()}; }
-Eigen::Vector3d frd_to_flu(const Eigen::Vector3d& v_frd) { return {v_frd.x(), -v_frd.y(), -v_frd.z()}; }
-Eigen::Vector3d flu_to_frd(const Eigen::Vector3d& v_flu) { return {v_flu.x(), -v_flu.y(), -v_flu.z()}; }
+Eigen::Vector3d ned_to_enu(const Eigen::Vector3d& v_ned) {
+  return {v_ned.y(), v_ned.x(), -v_ned.z()};
+}
+Eigen::Vector3d enu_to_ned(const Eigen::Vector3d& v_enu) {
+  return {v_enu.y(), v_enu.x(), -v_enu.z()};
+}
+Eigen::Vector3d frd_to_flu(const Eigen::Vector3d& v_frd) {
+  return {v_frd.x(), -v_frd.y(), -v_frd.z()};
+}
+Eigen::Vector3d flu_to_frd(const Eigen::Vector3d& v_flu) {
+  return {v_flu.x(), -v_flu.y(), -v_flu.z()};
+}
 
 Eigen::Quaterniond q_ned_frd_to_q_enu_flu(const Eigen::Quaterniond& q_ned_frd) {
   return (q_enu_ned() * q_ned_frd * q_frd_flu()).normalized();
@@ -46,8 +54,7 @@ Eigen::Quaterniond quat_from_mavlink(const std::array<float, 4>& q_wxyz) {
 }
 
 std::array<float, 4> quat_to_mavlink(const Eigen::Quaterniond& q) {
-  return {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
-          static_cast<float>(q.z())};
+  return {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
 }
 
 Eigen::Quaterniond quat_from_dronecan(const std::array<float, 4>& q_xyzw) {
@@ -55,8 +62,7 @@ Eigen::Quaterniond quat_from_dronecan(const std::array<float, 4>& q_xyzw) {
 }
 
 std::array<float, 4> quat_to_dronecan(const Eigen::Quaterniond& q) {
-  return {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()),
-          static_cast<float>(q.w())};
+  return {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()), static_cast<float>(q.w())};
 }
 
 double wrap_pi(double angle_rad) {
@@ -83,8 +89,12 @@ double wrap_two_pi(double angle_rad) {
   return a;
 }
 
-double yaw_ned_to_enu(double yaw_ned_rad) { return wrap_pi(std::numbers::pi / 2.0 - yaw_ned_rad); }
-double yaw_enu_to_ned(double yaw_enu_rad) { return wrap_pi(std::numbers::pi / 2.0 - yaw_enu_rad); }
+double yaw_ned_to_enu(double yaw_ned_rad) {
+  return wrap_pi(std::numbers::pi / 2.0 - yaw_ned_rad);
+}
+double yaw_enu_to_ned(double yaw_enu_rad) {
+  return wrap_pi(std::numbers::pi / 2.0 - yaw_enu_rad);
+}
 
 double yaw_of(const Eigen::Quaterniond& q_enu_flu) {
   const Eigen::Vector3d x_map = q_enu_flu.normalized() * Eigen::Vector3d::UnitX();

@@ -15,9 +15,13 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::uint32_t kPreferredTileRings = 4;
 constexpr std::uint32_t kMaxDepth = 40;  // > log2 of any leaf count a uint32 allows
 
-constexpr Box3f empty_box() { return Box3f{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}}; }
+constexpr Box3f empty_box() {
+  return Box3f{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
+}
 
-std::uint32_t ceil_div(std::uint32_t a, std::uint32_t b) { return (a + b - 1) / b; }
+std::uint32_t ceil_div(std::uint32_t a, std::uint32_t b) {
+  return (a + b - 1) / b;
+}
 
 // Squared distance from q to the box; +inf for an empty box. Each term rounds monotonically, so
 // it never exceeds the float distance to any point inside the box: pruning on it is exact.
@@ -157,8 +161,7 @@ std::uint32_t OrganisedIndex::build_leaves_generic(const Eigen::Vector3f* p, con
   return leaves_generic(p, l.rings, l.columns, l.tile_rings, l.tile_columns, l.leaves_r, leaf_boxes);
 }
 
-std::uint32_t OrganisedIndex::build_leaves_four_rings(const Eigen::Vector3f* p, const Layout& l,
-                                                      Box3f* leaf_boxes) {
+std::uint32_t OrganisedIndex::build_leaves_four_rings(const Eigen::Vector3f* p, const Layout& l, Box3f* leaf_boxes) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points must be packed xyz floats");
   const std::uint32_t full_tiles_r = l.rings / kPreferredTileRings;
   const std::uint32_t tail_rings = l.rings - full_tiles_r * kPreferredTileRings;

@@ -117,10 +117,10 @@ TEST(Frames, GivenAnglesOutsideRange_WhenWrapped_ThenInMinusPiToPi) {
 }
 
 TEST(Frames, GivenNedHeadings_WhenConvertedToEnuYaw_ThenCompassPointsMap) {
-  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(0.0), kPi / 2, 1e-12);       // north
-  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(kPi / 2), 0.0, 1e-12);       // east
-  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(kPi), -kPi / 2, 1e-12);      // south
-  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(-kPi / 2), -kPi, 1e-12);     // west
+  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(0.0), kPi / 2, 1e-12);    // north
+  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(kPi / 2), 0.0, 1e-12);    // east
+  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(kPi), -kPi / 2, 1e-12);   // south
+  EXPECT_NEAR(saflip::core::yaw_ned_to_enu(-kPi / 2), -kPi, 1e-12);  // west
   EXPECT_NEAR(saflip::core::yaw_enu_to_ned(0.0), kPi / 2, 1e-12);
 }
 

@@ -50,8 +50,12 @@ void read_faults(long& minor, long& major) {
 
 #ifdef SAFLIP_ASAN
 namespace {
-void asan_malloc_hook(const volatile void* /*p*/, std::size_t n) { note_alloc(n); }
-void asan_free_hook(const volatile void* p) { note_free(p); }
+void asan_malloc_hook(const volatile void* /*p*/, std::size_t n) {
+  note_alloc(n);
+}
+void asan_free_hook(const volatile void* p) {
+  note_free(p);
+}
 struct HookInstaller {
   HookInstaller() { __sanitizer_install_malloc_and_free_hooks(asan_malloc_hook, asan_free_hook); }
 };
@@ -123,30 +127,66 @@ void* aligned_new_or_throw(std::size_t n, std::align_val_t a) {
 }
 }  // namespace
 
-void* operator new(std::size_t n) { return new_or_throw(n); }
-void* operator new[](std::size_t n) { return new_or_throw(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return malloc(n == 0 ? 1 : n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return malloc(n == 0 ? 1 : n); }
-void* operator new(std::size_t n, std::align_val_t a) { return aligned_new_or_throw(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return aligned_new_or_throw(n, a); }
+void* operator new(std::size_t n) {
+  return new_or_throw(n);
+}
+void* operator new[](std::size_t n) {
+  return new_or_throw(n);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return malloc(n == 0 ? 1 : n);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  return aligned_new_or_throw(n, a);
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return aligned_new_or_throw(n, a);
+}
 void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return aligned_alloc(static_cast<std::size_t>(a), n == 0 ? 1 : n);
 }
 void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return aligned_alloc(static_cast<std::size_t>(a), n == 0 ? 1 : n);
 }
-void operator delete(void* p) noexcept { free(p); }
-void operator delete[](void* p) noexcept { free(p); }
-void operator delete(void* p, std::size_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t) noexcept { free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { free(p); }
+void operator delete(void* p) noexcept {
+  free(p);
+}
+void operator delete[](void* p) noexcept {
+  free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  free(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  free(p);
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  free(p);
+}
 #endif
 
 namespace saflip::test {
@@ -159,7 +199,9 @@ AllocGuard::AllocGuard() {
   ++t_active;
 }
 
-AllocGuard::~AllocGuard() { stop(); }
+AllocGuard::~AllocGuard() {
+  stop();
+}
 
 AllocStats AllocGuard::stop() {
   if (!stopped_) {

@@ -68,8 +68,7 @@ std::vector<Eigen::Vector3f> make_queries(const SyntheticScanConfig& cfg, std::u
   q.reserve(count);
   for (std::uint32_t i = 0; i < count; ++i) {
     const float s = count > 1 ? static_cast<float>(i) / static_cast<float>(count - 1) : 0.5F;
-    q.emplace_back(cfg.wall_x_m - stand_off(rng), cfg.sensor_m.y() - 6.0F + 12.0F * s,
-                   cfg.sensor_m.z() + jitter(rng));
+    q.emplace_back(cfg.wall_x_m - stand_off(rng), cfg.sensor_m.y() - 6.0F + 12.0F * s, cfg.sensor_m.z() + jitter(rng));
   }
   return q;
 }

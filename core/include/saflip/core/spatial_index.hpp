@@ -82,8 +82,8 @@ class OrganisedIndex {
   struct Layout {
     std::uint32_t rings = 0, columns = 0;
     std::uint32_t tile_rings = 0, tile_columns = 0;  // shape of one leaf tile
-    std::uint32_t tiles_r = 0, tiles_c = 0;           // tiles along rings and columns
-    std::uint32_t leaves_r = 0, leaves_c = 0;         // padded to powers of two
+    std::uint32_t tiles_r = 0, tiles_c = 0;          // tiles along rings and columns
+    std::uint32_t leaves_r = 0, leaves_c = 0;        // padded to powers of two
   };
   static Layout make_layout(std::uint32_t rings, std::uint32_t columns);
   static std::uint32_t build_leaves_generic(const Eigen::Vector3f* p, const Layout& l, Box3f* leaf_boxes);
@@ -94,7 +94,7 @@ class OrganisedIndex {
 
   std::unique_ptr<Box3f[]> nodes_;  // implicit heap: root 1, children 2i and 2i+1
   std::uint32_t node_capacity_ = 0;
-  std::uint32_t leaf_count_ = 0;   // padded, power of two
+  std::uint32_t leaf_count_ = 0;  // padded, power of two
   std::uint32_t max_points_ = 0, max_rings_ = 0;
   Layout layout_{};
   const Eigen::Vector3f* points_ = nullptr;

@@ -14,8 +14,8 @@ struct SyntheticScanConfig {
   std::uint32_t columns = 1024;
   float vertical_fov_deg = 45.0F;  // symmetric about the horizon
   Eigen::Vector3f sensor_m = Eigen::Vector3f::Zero();
-  float wall_x_m = 7.0F;      // bumpy vertical wall x = wall_x_m
-  float ground_z_m = -2.0F;   // bumpy ground z = ground_z_m + slope * x
+  float wall_x_m = 7.0F;     // bumpy vertical wall x = wall_x_m
+  float ground_z_m = -2.0F;  // bumpy ground z = ground_z_m + slope * x
   float ground_slope = 0.05F;
   float shell_radius_m = 60.0F;
   float range_noise_m = 0.02F;
