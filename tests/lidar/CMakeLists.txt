@@ -16,3 +16,7 @@ saflip_add_test(NAME test_ouster_codec
 saflip_add_test(NAME test_pcap_reader
   SOURCES test_pcap_reader.cpp
   LIBS saflip_drivers_pcap saflip_test_support)
+
+saflip_add_test(NAME test_udp_receiver
+  SOURCES test_udp_receiver.cpp
+  LIBS saflip_drivers_net saflip_test_support)
