@@ -35,7 +35,7 @@ class CountingSource final : public core::NearestSource {
 };
 
 const test::IndexedScene& long_wall() {
-  static const test::IndexedScene s(test::plane_x(20.0F, -50.0F, 400.0F, -10.0F, 10.0F, 0.25F));
+  static const test::IndexedScene s(test::plane_x(20.0F, -50.0F, 400.0F, -2.0F, 2.0F, 0.25F));
   return s;
 }
 

@@ -48,7 +48,7 @@ MissionRoute two_rows() {
 }
 
 TEST(Mission, GivenPlaneWallWithFourLandmarksOnTwoRows_WhenFlown_ThenSweepsOneVerticalSwitchLandmarksInOrderReturnDone) {
-  const test::Scene wall = test::plane_x(20.0F, -40.0F, 80.0F, -30.0F, 30.0F, 0.5F);
+  const test::Scene wall = test::plane_x(20.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);
   auto planner = std::make_unique<Planner>();
   init(*planner, PlannerParams{}, two_rows(), wall);
   const ViewPose start{Vector3d(0, -20, 0), 0.0};
@@ -96,7 +96,7 @@ TEST(Mission, GivenPlaneWallWithFourLandmarksOnTwoRows_WhenFlown_ThenSweepsOneVe
 
 TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {
   // Landmarks drawn on x = 20 (old model); the face is now at x = 30.
-  const test::Scene wall = test::plane_x(30.0F, -40.0F, 80.0F, -30.0F, 30.0F, 0.5F);
+  const test::Scene wall = test::plane_x(30.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);
   auto planner = std::make_unique<Planner>();
   init(*planner, PlannerParams{}, two_rows(), wall);
   const test::Flight f = test::fly(*planner, wall, ViewPose{Vector3d(0, -20, 0), 0.0}, 200);

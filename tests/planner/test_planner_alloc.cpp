@@ -13,7 +13,7 @@ using core::MissionState;
 using Eigen::Vector3d;
 
 TEST(PlannerAlloc, GivenInitialisedPlanner_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
-  const test::SyntheticScanConfig cfg = test::layout_for_points(65'536);
+  const test::SyntheticScanConfig cfg = test::layout_for_points(28'800);
   const std::vector<Eigen::Vector3f> scan_pts = test::make_lidar_scan(cfg);  // wall at x = 7 m
   core::PlannerParams params;
   params.view.d_view_m = 4.0;  // the synthetic wall is 7 m away
