@@ -44,7 +44,7 @@ inline void grow(Box3f& b, const Eigen::Vector3f& p) {
 }
 
 inline Box3f unite(const Box3f& a, const Box3f& b) {
-  Box3f u;
+  Box3f u{};
   for (int k = 0; k < 3; ++k) {
     u.min[k] = std::min(a.min[k], b.min[k]);
     u.max[k] = std::max(a.max[k], b.max[k]);
@@ -82,13 +82,13 @@ inline std::uint32_t quad_tile_box(const float* f, std::size_t stride, std::uint
   std::uint32_t bad_points = 0;
   for (std::uint32_t c = 0; c < columns; ++c, f += stride) {
     unsigned bad = 0;
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       const __m128 v = _mm_loadu_ps(f + 4 * k);
       // MINPS/MAXPS return their second operand when either is NaN: the accumulator survives.
       mn[k] = _mm_min_ps(v, mn[k]);
       mx[k] = _mm_max_ps(v, mx[k]);
       const __m128 d = _mm_sub_ps(v, v);  // 0 when finite, NaN for NaN and +-inf
-      bad |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpunord_ps(d, d))) << (4 * k);
+      bad |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpunord_ps(d, d))) << (4U * static_cast<unsigned>(k));
     }
     // One bit per point (bits 0, 3, 6, 9) set when any of its three lanes is bad; then their sum.
     const unsigned per_point = (bad | (bad >> 1) | (bad >> 2)) & 0x249U;
@@ -96,7 +96,7 @@ inline std::uint32_t quad_tile_box(const float* f, std::size_t stride, std::uint
   }
   alignas(16) float lo[12];
   alignas(16) float hi[12];
-  for (int k = 0; k < 3; ++k) {
+  for (std::size_t k = 0; k < 3; ++k) {
     _mm_store_ps(lo + 4 * k, mn[k]);
     _mm_store_ps(hi + 4 * k, mx[k]);
   }
@@ -179,7 +179,7 @@ std::uint32_t OrganisedIndex::build_leaves_four_rings(const Eigen::Vector3f* p, 
     }
     // Ragged last ring tile (rings not a multiple of four): point by point.
     for (std::uint32_t c = c0; c < c0 + width; ++c) {
-      const Eigen::Vector3f* tail = p + std::size_t{c} * l.rings + full_tiles_r * kPreferredTileRings;
+      const Eigen::Vector3f* tail = p + std::size_t{c} * l.rings + std::size_t{full_tiles_r} * kPreferredTileRings;
       for (std::uint32_t r = 0; r < tail_rings; ++r) {
         if (!tail[r].allFinite()) {
           ++rejected;
@@ -247,7 +247,7 @@ bool OrganisedIndex::rebuild(std::span<const Eigen::Vector3f> points, std::uint3
   const std::uint32_t rejected = l.tile_rings == kPreferredTileRings
                                      ? build_leaves_four_rings(points.data(), l, leaf_boxes)
                                      : build_leaves_generic(points.data(), l, leaf_boxes);
-  for (std::uint32_t i = leaves - 1; i >= 1; --i) {
+  for (std::size_t i = leaves - 1; i >= 1; --i) {
     nodes_[i] = unite(nodes_[2 * i], nodes_[2 * i + 1]);
   }
   layout_ = l;
@@ -319,11 +319,19 @@ bool OrganisedIndex::nearest(const Eigen::Vector3f& query, Neighbour& out) const
     const float db = box_distance_sq(nodes_[b], query);
     // Push the farther child first so the nearer one is searched first and tightens `best`.
     if (da <= db) {
-      if (db < best.distance_sq_m2) stack[top++] = {b, db};
-      if (da < best.distance_sq_m2) stack[top++] = {a, da};
+      if (db < best.distance_sq_m2) {
+        stack[top++] = {b, db};
+      }
+      if (da < best.distance_sq_m2) {
+        stack[top++] = {a, da};
+      }
     } else {
-      if (da < best.distance_sq_m2) stack[top++] = {a, da};
-      if (db < best.distance_sq_m2) stack[top++] = {b, db};
+      if (da < best.distance_sq_m2) {
+        stack[top++] = {a, da};
+      }
+      if (db < best.distance_sq_m2) {
+        stack[top++] = {b, db};
+      }
     }
   }
   if (best.index == std::numeric_limits<std::uint32_t>::max()) {

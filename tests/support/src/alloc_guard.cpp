@@ -63,6 +63,7 @@ const HookInstaller g_hooks;
 }  // namespace
 #else
 // Interpose the C allocator. glibc exports its real implementation under __libc_* names.
+// NOLINTBEGIN(bugprone-reserved-identifier): glibc's own names, and the C allocator's.
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -107,6 +108,7 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
   return 0;
 }
 }  // extern "C"
+// NOLINTEND(bugprone-reserved-identifier)
 
 // Every operator new/delete form goes through the interposed functions above, so each is
 // counted exactly once.
