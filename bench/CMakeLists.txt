@@ -9,3 +9,12 @@ saflip_add_executable(NAME saflip_bench
 set_target_properties(saflip_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # Further benchmark sources are added by their owners, one line each:
 # target_sources(saflip_bench PRIVATE <file>.cpp)
+
+# The benchmark binary must run and its JSON must parse: CI checks the format, never the timing.
+if(SAFLIP_BUILD_TESTS)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME bench_json_smoke
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:saflip_bench> -DPYTHON=${Python3_EXECUTABLE}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke.json -P ${CMAKE_CURRENT_SOURCE_DIR}/json_smoke.cmake)
+  set_tests_properties(bench_json_smoke PROPERTIES LABELS "unit;bench" TIMEOUT 300)
+endif()
