@@ -1,0 +1,54 @@
+#pragma once
+// Checked reading of YAML nodes: every accessor either stores a valid value or records one message
+// "FILE:LINE: key 'a.b': expected ..., got ..." and returns false. Private to saflip_config.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace saflip::config::detail {
+
+/// A closed or open interval for messages and checks.
+struct Range {
+  double lo;
+  double hi;
+  bool lo_open = false;
+  bool hi_open = false;
+  [[nodiscard]] bool contains(double v) const;
+  [[nodiscard]] std::string text() const;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  /// Records the first error only: later ones are consequences.
+  bool fail(const YAML::Node& at, const std::string& key_path, const std::string& what);
+  bool fail_missing(const std::string& key_path, const std::string& expected);
+  [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+  /// `n` must be a map whose keys are all in `allowed`, none twice.
+  bool map_keys(const YAML::Node& n, const std::string& path, std::initializer_list<const char*> allowed);
+  /// Optional keys: absent leaves `out` unchanged and succeeds.
+  bool number(const YAML::Node& map, const char* key, const std::string& path, const Range& r, double& out);
+  bool integer(const YAML::Node& map, const char* key, const std::string& path, std::int64_t lo, std::int64_t hi,
+               std::int64_t& out);
+  bool choice(const YAML::Node& map, const char* key, const std::string& path,
+              std::initializer_list<const char*> options, std::string& out);
+  /// A sequence of `dims`-number sequences, between min_count and max_count entries.
+  bool tuples(const YAML::Node& map, const char* key, const std::string& path, std::size_t dims,
+              std::size_t min_count, std::size_t max_count, std::vector<std::vector<double>>& out);
+
+  static std::string join(const std::string& path, const char* key);
+  static std::string describe(const YAML::Node& n);
+
+ private:
+  std::string file_;
+  std::string error_;
+};
+
+}  // namespace saflip::config::detail
