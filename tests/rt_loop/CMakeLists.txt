@@ -1,0 +1,1 @@
+saflip_add_test(NAME test_spsc_ring SOURCES test_spsc_ring.cpp LIBS saflip_rt_telemetry saflip_test_support)
