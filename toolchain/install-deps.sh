@@ -14,6 +14,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev python3
   # simulator (sim/world): Embree 3 ray casting, Assimp site-model loading
   libembree-dev libassimp-dev
+  # HIL tests (tests/hil): User-Mode Linux gives a kernel with vcan where the host has no CAN;
+  # can-utils (cansend/candump) for interoperation; iproute2 (`ip`) creates the vcan link
+  user-mode-linux can-utils iproute2
 )
 
 sudo_cmd=()

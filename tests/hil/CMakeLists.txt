@@ -1,0 +1,71 @@
+# HIL suite (DESIGN 10): real binaries against simulated devices on a real vcan. hil_run.sh gives
+# every scenario a vcan interface - directly when the host kernel has vcan, otherwise inside
+# Debian's User-Mode Linux with the host root as hostfs. Tests are labelled `hil`.
+#
+# AddressSanitizer cannot run inside UML: UML's guest address space ends near 0x7fc0000000, below
+# the shadow range ASan maps at 0x7fff8000 ("Shadow memory range interleaves with an existing
+# memory mapping. ASan cannot proceed correctly."). So when this build is sanitized, the binaries a
+# scenario runs come from a nested build of the same sources without sanitizers, made as part of
+# this build (ExternalProject), with the same compiler and warnings.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+set(SAFLIP_HIL_TARGETS saflip_cli hil_imu_probe)
+
+if(SAFLIP_HIL_NESTED OR NOT SAFLIP_SANITIZE)
+  saflip_add_executable(NAME hil_imu_probe SOURCES imu_probe.cpp
+    DEPENDS saflip_drivers_socketcan saflip_drivers_dronecan CLI11::CLI11 nlohmann_json::nlohmann_json)
+endif()
+if(SAFLIP_HIL_NESTED)
+  return()  # the nested build only provides binaries
+endif()
+
+if(SAFLIP_SANITIZE)
+  include(ExternalProject)
+  set(hil_bin ${CMAKE_CURRENT_BINARY_DIR}/nosan)
+  ExternalProject_Add(saflip_hil_binaries
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${hil_bin}
+    CMAKE_ARGS -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+               -DSAFLIP_SANITIZE=OFF -DSAFLIP_FUZZ=OFF -DSAFLIP_BUILD_BENCH=OFF -DSAFLIP_BUILD_TESTS=ON
+               -DSAFLIP_WERROR=${SAFLIP_WERROR} -DSAFLIP_HIL_NESTED=ON -DSAFLIP_SHARED_DATA=${SAFLIP_SHARED_DATA}
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${hil_bin} --target ${SAFLIP_HIL_TARGETS} -j 2
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON)
+  set(SAFLIP_HIL_SAFLIP ${hil_bin}/bin/saflip)
+  set(SAFLIP_HIL_IMU_PROBE ${hil_bin}/tests/hil/hil_imu_probe)
+else()
+  set(SAFLIP_HIL_SAFLIP $<TARGET_FILE:saflip_cli>)
+  set(SAFLIP_HIL_IMU_PROBE $<TARGET_FILE:hil_imu_probe>)
+endif()
+
+set(SAFLIP_HIL_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh)
+# saflip_add_hil_test(NAME <test> SCENARIO <script> [ARGS ...] [TIMEOUT s] [EXPECT_EXIT code])
+# Runs the scenario through hil_run.sh; EXPECT_EXIT turns a test of the runner itself around: it
+# passes only when the runner exits with exactly that code.
+function(saflip_add_hil_test)
+  cmake_parse_arguments(ARG "" "NAME;SCENARIO;TIMEOUT;EXPECT_EXIT" "ARGS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 50)
+  endif()
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${ARG_NAME})
+  set(cmd ${SAFLIP_HIL_RUNNER} --timeout ${ARG_TIMEOUT} --work ${work} -- ${ARG_SCENARIO} ${ARG_ARGS})
+  if(DEFINED ARG_EXPECT_EXIT)
+    set(cmd ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh ${ARG_EXPECT_EXIT} ${cmd})
+  endif()
+  add_test(NAME ${ARG_NAME} COMMAND ${cmd})
+  math(EXPR ctest_timeout "${ARG_TIMEOUT} + 15")
+  set_tests_properties(${ARG_NAME} PROPERTIES LABELS hil TIMEOUT ${ctest_timeout})
+endfunction()
+
+set(s ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
+# The runner itself: it must pass a good scenario and report a failing or hanging one.
+saflip_add_hil_test(NAME hil_runner_passes_good_scenario SCENARIO ${s}/selftest_pass.sh ARGS "with space" "it's")
+saflip_add_hil_test(NAME hil_runner_reports_failure SCENARIO ${s}/selftest_fail.sh EXPECT_EXIT 3)
+saflip_add_hil_test(NAME hil_runner_reports_timeout SCENARIO ${s}/selftest_hang.sh TIMEOUT 12 EXPECT_EXIT 124)
+# Scenario 1: simulated IMU -> saflip's IMU source; rate, values, drop, staleness.
+saflip_add_hil_test(NAME hil_imu_sim_to_source SCENARIO ${s}/imu_sim_to_source.sh
+  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_IMU_PROBE} ${CMAKE_CURRENT_SOURCE_DIR}/imu_profile.csv)
+# Scenario 2: can-utils interoperation on golden.json.
+saflip_add_hil_test(NAME hil_can_utils_interop SCENARIO ${s}/can_utils_interop.sh
+  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_SHARED_DATA}/dronecan/golden.json ${CMAKE_CURRENT_SOURCE_DIR}/golden_interop.py)
