@@ -20,3 +20,12 @@ saflip_add_test(NAME test_pcap_reader
 saflip_add_test(NAME test_udp_receiver
   SOURCES test_udp_receiver.cpp
   LIBS saflip_drivers_net saflip_test_support)
+
+# The host tool end to end: runs the saflip binary on the real captures.
+find_package(nlohmann_json 3 REQUIRED)
+saflip_add_test(NAME test_lidar_cli
+  SOURCES test_lidar_cli.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS golden)
+target_compile_definitions(test_lidar_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
+add_dependencies(test_lidar_cli saflip_cli)
