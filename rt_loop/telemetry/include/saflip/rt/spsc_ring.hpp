@@ -3,8 +3,9 @@
 // non-real-time one (DESIGN 6). Lock-free and wait-free on both sides; a full ring drops the new
 // item and counts it, so the producer never blocks or waits for the consumer.
 //
-// Storage is inline (Capacity slots, a power of two): no allocation ever. T must be trivially
-// copyable so that a slot copy is a plain memcpy with no hidden allocation.
+// Storage is inline (Capacity slots, a power of two): no allocation ever. T must destroy
+// trivially: fixed-size value types (PODs, fixed-size Eigen vectors), never
+// types that own heap memory.
 //
 // Threading: exactly one thread calls try_push, exactly one (other) thread calls try_pop.
 
@@ -19,7 +20,8 @@ namespace saflip::rt {
 template <typename T, std::size_t Capacity>
 class SpscRing {
   static_assert(Capacity >= 2 && (Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
-  static_assert(std::is_trivially_copyable_v<T>, "slots are copied on the real-time thread");
+  static_assert(std::is_trivially_destructible_v<T>,
+                "slots are copied on the real-time thread: fixed-size value types only");
 
  public:
   /// Producer side. Copies `item` in; false (and one more dropped()) when the ring is full.

@@ -1,0 +1,136 @@
+#pragma once
+// One cycle of the flight software (DESIGN 6), over HAL interfaces only and with no OS call:
+//
+//   take what the sensors delivered (IMU samples, the newest pose, a completed LiDAR scan)
+//   -> when it is time to plan: scan processing + both indexes + horizon + mission + safety
+//      (core::Planner) on the newest scan
+//   -> emit the reference -> update health -> push telemetry and mission events into lock-free
+//      rings a non-real-time thread drains.
+//
+// When to plan. A view pose is a place the camera must actually be, so a new horizon is planned
+// when the current reference has been reached (position within reach_position_m, yaw within
+// reach_yaw_rad: the capture tolerance of DESIGN 7.1), when there is none, or when it has not
+// been reached within replan_timeout_ns (wind, a limit). Replanning on every scan instead would
+// move the first view pose ahead of a vehicle that never arrives. Between plans the mission still
+// runs on the last scan's indexes whenever a sensor goes stale or it is holding, so HOLD, resume
+// and the hold timeout never wait for a scan.
+//
+// Threading: one thread (the real-time one). init() allocates; step() does not (guard-tested).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "saflip/core/planner.hpp"
+#include "saflip/hal/imu.hpp"
+#include "saflip/hal/lidar.hpp"
+#include "saflip/hal/pose.hpp"
+#include "saflip/hal/reference.hpp"
+#include "saflip/rt/spsc_ring.hpp"
+
+namespace saflip::rt {
+
+struct CycleConfig {
+  core::Transform T_base_sensor = core::Transform::Identity();  // LiDAR extrinsic
+  double reach_position_m = 0.5;
+  double reach_yaw_rad = core::deg_to_rad(5.0);
+  std::int64_t replan_timeout_ns = 20'000'000'000;
+  bool auto_start = true;  // start the mission once a pose and a scan have arrived
+};
+
+/// Health of the flight software as one cycle saw it.
+struct Health {
+  core::StaleSensor stale = core::StaleSensor::kNone;
+  hal::ImuHealth imu = hal::ImuHealth::kNoData;
+  std::uint64_t lidar_scans = 0;
+  std::uint64_t lidar_partial_scans = 0;
+  std::uint64_t lidar_dropped_packets = 0;  // all drop reasons
+  std::uint64_t imu_samples = 0;
+  std::uint64_t imu_dropped = 0;
+  std::uint32_t planner_refused_scans = 0;
+  std::uint64_t reference_send_failures = 0;
+  std::uint64_t telemetry_dropped = 0;
+};
+
+/// What one cycle hands to the non-real-time side. A fixed-size value: copying never allocates.
+struct TelemetryFrame {
+  std::int64_t t_ns = 0;
+  std::uint64_t cycle = 0;
+  core::MissionState state = core::MissionState::kIdle;
+  std::uint32_t landmark = 0;
+  bool have_pose = false;
+  core::ViewPose vehicle{};
+  bool has_reference = false;
+  core::ViewPose reference{};
+  bool planned = false;           // the planner ran on a new scan this cycle
+  bool reached = false;           // the previous reference was reached this cycle
+  core::ViewPose reached_pose{};  // that reference (a capture candidate)
+  std::uint64_t scan_sequence = 0;
+  std::uint32_t horizon_count = 0;
+  std::array<core::ViewPose, core::kMaxHorizon> horizon{};
+  core::SafetyVerdict verdict{};
+  core::StepStatus surface = core::StepStatus::kOk;
+  Health health{};
+};
+
+inline constexpr std::size_t kTelemetryRing = 64;
+inline constexpr std::size_t kEventRing = 256;
+using TelemetryRing = SpscRing<TelemetryFrame, kTelemetryRing>;
+using EventRing = SpscRing<core::MissionEvent, kEventRing>;
+
+struct CycleIo {
+  hal::LidarSource* lidar = nullptr;
+  hal::ImuSource* imu = nullptr;
+  hal::PoseSource* pose = nullptr;
+  hal::ReferenceSink* reference = nullptr;
+  TelemetryRing* telemetry = nullptr;  // optional
+  EventRing* events = nullptr;         // optional
+};
+
+class FlightCycle {
+ public:
+  /// Sizes the planner and the scan buffer for the LiDAR source's rings x max_columns. Allocates:
+  /// call at start-up. False when an interface is missing or the planner refuses the parameters.
+  bool init(const CycleConfig& cfg, const core::PlannerParams& params, const core::MissionRoute& route,
+            const CycleIo& io);
+
+  /// One cycle at time now_ns. No allocation, no OS call; O(scan points + N queries) when it
+  /// plans, O(1) otherwise.
+  void step(std::int64_t now_ns);
+
+  /// Operator commands, from the same thread.
+  bool start(std::int64_t now_ns);
+  void abort(std::int64_t now_ns);
+
+  [[nodiscard]] const core::Planner& planner() const { return *planner_; }
+  [[nodiscard]] core::MissionState state() const { return planner_->mission().state(); }
+  [[nodiscard]] const TelemetryFrame& last_frame() const { return frame_; }
+  [[nodiscard]] const hal::LidarScan& scan() const { return scan_; }
+  [[nodiscard]] const Health& health() const { return frame_.health; }
+
+ private:
+  void plan_on_scan(const core::MissionInput& in);
+  void update_on_last_scan(const core::MissionInput& in);
+  void publish(std::int64_t now_ns, const core::MissionOutput& out);
+  void drain_events();
+
+  CycleConfig cfg_{};
+  CycleIo io_{};
+  std::unique_ptr<core::Planner> planner_;  // large: on the heap, allocated once
+  hal::LidarScan scan_{};
+  std::array<hal::ImuSample, 64> imu_batch_{};
+  hal::PoseEstimate pose_{};
+  bool have_pose_ = false;
+  bool have_scan_ = false;
+  bool scan_pending_ = false;                                        // a scan arrived that the planner has not used yet
+  core::Transform T_map_sensor_scan_ = core::Transform::Identity();  // pose at the scan's arrival
+  core::SensorTimes times_{};
+  bool has_reference_ = false;
+  core::ViewPose reference_{};
+  std::int64_t reference_t_ns_ = 0;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t reference_send_failures_ = 0;
+  TelemetryFrame frame_{};
+};
+
+}  // namespace saflip::rt

@@ -1,0 +1,201 @@
+#include "saflip/rt/flight_cycle.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace saflip::rt {
+namespace {
+
+// A sensor that never delivered is stale from the start.
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min() / 4;
+
+bool is_flying(core::MissionState s) {
+  return s == core::MissionState::kTransit || s == core::MissionState::kInspect || s == core::MissionState::kReturn ||
+         s == core::MissionState::kHold;
+}
+
+}  // namespace
+
+bool FlightCycle::init(const CycleConfig& cfg, const core::PlannerParams& params, const core::MissionRoute& route,
+                       const CycleIo& io) {
+  if (io.lidar == nullptr || io.imu == nullptr || io.pose == nullptr || io.reference == nullptr) {
+    return false;
+  }
+  cfg_ = cfg;
+  io_ = io;
+  const std::uint32_t rings = io.lidar->rings();
+  const std::uint32_t columns = io.lidar->max_columns();
+  if (rings == 0 || columns == 0 || !scan_.init(rings, columns)) {
+    return false;
+  }
+  planner_ = std::make_unique<core::Planner>();
+  if (!planner_->init(params, route, rings * columns, rings)) {
+    return false;
+  }
+  times_ = {kNever, kNever, kNever};
+  have_pose_ = have_scan_ = scan_pending_ = has_reference_ = false;
+  cycle_ = 0;
+  reference_send_failures_ = 0;
+  return true;
+}
+
+bool FlightCycle::start(std::int64_t now_ns) {
+  if (!have_pose_) {
+    return false;
+  }
+  const core::ViewPose vehicle{pose_.pose.p_map_m, pose_.pose.yaw_rad()};
+  return planner_->mission().start(now_ns, vehicle);
+}
+
+void FlightCycle::abort(std::int64_t now_ns) {
+  planner_->mission().abort(now_ns);
+}
+
+void FlightCycle::plan_on_scan(const core::MissionInput& in) {
+  core::ScanView view;
+  view.points_sensor = scan_.xyz_m();
+  view.rings = scan_.rings();
+  view.columns = scan_.columns();
+  view.T_map_sensor = T_map_sensor_scan_;
+  const core::MissionOutput& out = planner_->cycle(view, in);
+  scan_pending_ = false;
+  frame_.planned = true;
+  publish(in.t_ns, out);
+}
+
+void FlightCycle::update_on_last_scan(const core::MissionInput& in) {
+  // The planner's indexes still describe its last scan: the mission can hold, resume or time
+  // out on them without waiting for the next one.
+  const core::OrganisedSource surface(planner_->surface_index(), planner_->scan().surface_map());
+  const core::OrganisedSource all(planner_->all_index(), planner_->scan().all_map());
+  publish(in.t_ns, planner_->mission().update(in, surface, all));
+}
+
+void FlightCycle::publish(std::int64_t now_ns, const core::MissionOutput& out) {
+  const bool new_reference =
+      out.has_reference && (!has_reference_ || !out.reference.p_map_m.isApprox(reference_.p_map_m, 0.0) ||
+                            out.reference.yaw_rad != reference_.yaw_rad);
+  has_reference_ = out.has_reference;
+  if (out.has_reference) {
+    reference_ = out.reference;
+    if (new_reference) {
+      reference_t_ns_ = now_ns;
+    }
+  }
+  frame_.horizon_count = out.reference_count;
+  for (std::uint32_t i = 0; i < out.reference_count && i < frame_.horizon.size(); ++i) {
+    frame_.horizon[i] = out.references[i];
+  }
+  frame_.verdict = out.verdict;
+  frame_.surface = out.surface;
+}
+
+void FlightCycle::drain_events() {
+  core::EventBuffer& events = planner_->mission().events();
+  if (io_.events != nullptr) {
+    for (const core::MissionEvent& e : events.events()) {
+      io_.events->try_push(e);
+    }
+  }
+  events.clear();
+}
+
+void FlightCycle::step(std::int64_t now_ns) {
+  ++cycle_;
+  const core::SafetyParams& safety = planner_->params().safety;
+  frame_.planned = false;
+  frame_.reached = false;
+
+  // Sensors: everything that arrived since the last cycle.
+  const std::size_t n_imu = io_.imu->poll(now_ns, imu_batch_);
+  if (n_imu > 0) {
+    times_.imu_t_ns = imu_batch_[n_imu - 1].t_ns;
+  }
+  hal::PoseEstimate pe;
+  if (io_.pose->latest(pe) && pe.valid) {
+    pose_ = pe;
+    have_pose_ = true;
+    times_.pose_t_ns = pe.t_ns;
+  }
+  if (io_.lidar->poll(scan_) == hal::LidarPoll::kScan && scan_.size() > 0) {
+    have_scan_ = true;
+    scan_pending_ = true;
+    times_.lidar_t_ns = scan_.meta.t_ns;
+    // The scan is placed with the pose at its arrival; per-point motion during the sweep is
+    // not compensated (the vehicle moves centimetres in a 0.1 s revolution at inspection speed).
+    T_map_sensor_scan_ = pose_.pose.transform() * cfg_.T_base_sensor;
+  }
+
+  if (have_pose_) {
+    const core::ViewPose vehicle{pose_.pose.p_map_m, pose_.pose.yaw_rad()};
+    const core::MissionInput in{now_ns, vehicle, times_};
+    core::Mission& mission = planner_->mission();
+    if (mission.state() == core::MissionState::kIdle && cfg_.auto_start && have_scan_) {
+      mission.start(now_ns, vehicle);
+    }
+    if (has_reference_) {
+      const double dist_m = (vehicle.p_map_m - reference_.p_map_m).norm();
+      const double dyaw_rad = std::abs(core::wrap_pi(vehicle.yaw_rad - reference_.yaw_rad));
+      if (dist_m <= cfg_.reach_position_m && dyaw_rad <= cfg_.reach_yaw_rad &&
+          mission.state() != core::MissionState::kHold) {
+        frame_.reached = true;
+        frame_.reached_pose = reference_;
+      }
+    }
+    const core::MissionState state = mission.state();
+    const bool stale = core::check_staleness(now_ns, times_, safety) != core::StaleSensor::kNone;
+    const bool timed_out = has_reference_ && now_ns - reference_t_ns_ > cfg_.replan_timeout_ns;
+    if (is_flying(state)) {
+      const bool want_plan = !has_reference_ || frame_.reached || timed_out || state == core::MissionState::kHold;
+      if (scan_pending_ && want_plan && !stale) {
+        plan_on_scan(in);
+      } else if (stale || state == core::MissionState::kHold) {
+        update_on_last_scan(in);
+      }
+    }
+    frame_.vehicle = vehicle;
+  }
+
+  // Reference out: every cycle, so the autopilot's offboard stream never lapses.
+  const core::MissionState state = planner_->mission().state();
+  if (has_reference_) {
+    const bool hold =
+        state == core::MissionState::kHold || state == core::MissionState::kDone || state == core::MissionState::kAbort;
+    if (!io_.reference->send(hal::Reference{now_ns, reference_, hold})) {
+      ++reference_send_failures_;
+    }
+  }
+
+  // Health and telemetry.
+  Health& h = frame_.health;
+  h.stale = core::check_staleness(now_ns, times_, safety);
+  const hal::ImuStatus imu = io_.imu->status(now_ns);
+  h.imu = imu.health;
+  h.imu_samples = imu.samples;
+  h.imu_dropped = imu.dropped;
+  const hal::LidarCounters& lc = io_.lidar->counters();
+  h.lidar_scans = lc.scans_complete;
+  h.lidar_partial_scans = lc.scans_partial;
+  h.lidar_dropped_packets = 0;
+  for (const std::uint64_t d : lc.drops) {
+    h.lidar_dropped_packets += d;
+  }
+  h.planner_refused_scans = planner_->refused_scans();
+  h.reference_send_failures = reference_send_failures_;
+  h.telemetry_dropped = io_.telemetry != nullptr ? io_.telemetry->dropped() : 0;
+
+  frame_.t_ns = now_ns;
+  frame_.cycle = cycle_;
+  frame_.state = state;
+  frame_.landmark = planner_->mission().landmark();
+  frame_.have_pose = have_pose_;
+  frame_.has_reference = has_reference_;
+  frame_.reference = reference_;
+  frame_.scan_sequence = scan_.meta.sequence;
+  if (io_.telemetry != nullptr) {
+    io_.telemetry->try_push(frame_);
+  }
+  drain_events();
+}
+
+}  // namespace saflip::rt

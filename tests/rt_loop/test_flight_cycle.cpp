@@ -1,0 +1,266 @@
+// The flight software's cycle over HAL interfaces (DESIGN 6): it flies a whole mission with an
+// ideal vehicle, holds on a stale sensor, and allocates nothing per cycle after start-up. The
+// HAL devices here are test doubles: a LiDAR that ray-casts a plane wall from the vehicle's pose,
+// an IMU that can fall silent, and an autopilot that lands exactly on each reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "saflip/rt/flight_cycle.hpp"
+#include "saflip/test/alloc_guard.hpp"
+
+namespace {
+
+using saflip::core::MissionState;
+using saflip::core::ViewPose;
+
+constexpr double kWallX = 25.0;
+
+// An ideal autopilot: the pose is wherever the last reference said.
+class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::ReferenceSink {
+ public:
+  explicit IdealVehicle(const ViewPose& start) : pose_(start) {}
+  bool latest(saflip::hal::PoseEstimate& out) override {
+    out.t_ns = now_ns;
+    out.pose = pose_.to_pose();
+    out.valid = true;
+    return true;
+  }
+  bool send(const saflip::hal::Reference& ref) override {
+    pose_ = ref.pose;
+    ++sent;
+    return true;
+  }
+  [[nodiscard]] const ViewPose& pose() const { return pose_; }
+  std::int64_t now_ns = 0;
+  std::uint64_t sent = 0;
+
+ private:
+  ViewPose pose_;
+};
+
+// A 32 x 720 LiDAR at base_link that sees the plane wall x = kWallX, a new scan every poll.
+class WallLidar final : public saflip::hal::LidarSource {
+ public:
+  explicit WallLidar(const IdealVehicle& v) : vehicle_(v) { scan_.init(kRings, kColumns); }
+  saflip::hal::LidarPoll poll(saflip::hal::LidarScan& out) override {
+    const ViewPose& p = vehicle_.pose();
+    scan_.reset(kRings);
+    scan_.set_invalid_grid(kColumns);
+    for (std::uint32_t c = 0; c < kColumns; ++c) {
+      const double az = 2.0 * std::numbers::pi * c / kColumns;
+      for (std::uint32_t r = 0; r < kRings; ++r) {
+        const double el = (-30.0 + 60.0 * r / (kRings - 1)) * std::numbers::pi / 180.0;
+        const Eigen::Vector3d d_base(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        const Eigen::Vector3d d_map = saflip::core::quat_from_yaw(p.yaw_rad) * d_base;
+        if (d_map.x() <= 1e-6) {
+          continue;
+        }
+        const double range = (kWallX - p.p_map_m.x()) / d_map.x();
+        if (range > 0.0 && range < 120.0) {
+          scan_.set_point(scan_.index(r, c), (range * d_base).cast<float>(), static_cast<float>(range), 100, 0);
+        }
+      }
+    }
+    scan_.meta.t_ns = vehicle_.now_ns;
+    scan_.meta.complete = true;
+    scan_.meta.sequence = seq_++;
+    ++counters_.scans_complete;
+    if (silent) {
+      return saflip::hal::LidarPoll::kNothing;
+    }
+    out.copy_from(scan_);
+    return saflip::hal::LidarPoll::kScan;
+  }
+  [[nodiscard]] const saflip::hal::LidarCounters& counters() const override { return counters_; }
+  [[nodiscard]] std::uint32_t rings() const override { return kRings; }
+  [[nodiscard]] std::uint32_t max_columns() const override { return kColumns; }
+  bool silent = false;
+
+ private:
+  static constexpr std::uint32_t kRings = 32;
+  static constexpr std::uint32_t kColumns = 720;
+  const IdealVehicle& vehicle_;
+  saflip::hal::LidarScan scan_;
+  saflip::hal::LidarCounters counters_;
+  std::uint64_t seq_ = 0;
+};
+
+class SteadyImu final : public saflip::hal::ImuSource {
+ public:
+  std::size_t poll(std::int64_t now_ns, std::span<saflip::hal::ImuSample> out) override {
+    if (silent || out.empty()) {
+      return 0;
+    }
+    out[0] = saflip::hal::ImuSample{};
+    out[0].t_ns = now_ns;
+    out[0].f_flu_m_s2 = {0.0, 0.0, 9.81};
+    last_ = now_ns;
+    ++samples_;
+    return 1;
+  }
+  [[nodiscard]] saflip::hal::ImuStatus status(std::int64_t /*now_ns*/) const override {
+    return {saflip::hal::ImuHealth::kOk, last_, samples_, 0};
+  }
+  bool silent = false;
+
+ private:
+  std::int64_t last_ = 0;
+  std::uint64_t samples_ = 0;
+};
+
+struct Rig {
+  Rig() : vehicle(ViewPose{{0.0, 0.0, 10.0}, 0.0}), lidar(vehicle) {
+    route.add({kWallX, 0.0, 10.0});
+    route.add({kWallX, 60.0, 10.0});
+    route.add({kWallX, 60.0, 30.0});
+    io = {&lidar, &imu, &vehicle, &vehicle, telemetry.get(), events.get()};
+  }
+  bool init() { return cycle.init(saflip::rt::CycleConfig{}, params, route, io); }
+  void step() {
+    t_ns += 20'000'000;  // 50 Hz
+    vehicle.now_ns = t_ns;
+    cycle.step(t_ns);
+  }
+  std::vector<saflip::core::MissionEvent> drain_events() {
+    std::vector<saflip::core::MissionEvent> out;
+    saflip::core::MissionEvent e;
+    while (events->try_pop(e)) {
+      out.push_back(e);
+    }
+    saflip::rt::TelemetryFrame f;
+    while (telemetry->try_pop(f)) {
+      frames.push_back(f.reached);
+      if (f.reached && f.state == MissionState::kInspect) {
+        inspect_x_m.push_back(f.reached_pose.p_map_m.x());
+      }
+    }
+    return out;
+  }
+
+  IdealVehicle vehicle;
+  WallLidar lidar;
+  SteadyImu imu;
+  saflip::core::PlannerParams params{};
+  saflip::core::MissionRoute route{};
+  std::unique_ptr<saflip::rt::TelemetryRing> telemetry = std::make_unique<saflip::rt::TelemetryRing>();
+  std::unique_ptr<saflip::rt::EventRing> events = std::make_unique<saflip::rt::EventRing>();
+  saflip::rt::CycleIo io{};
+  saflip::rt::FlightCycle cycle;
+  std::int64_t t_ns = 1'000'000'000;
+  std::vector<bool> frames;
+  std::vector<double> inspect_x_m;  // reached inspection poses
+};
+
+TEST(FlightCycle, GivenMissingInterface_WhenInit_ThenRefused) {
+  Rig rig;
+  rig.io.imu = nullptr;
+  EXPECT_FALSE(rig.init());
+}
+
+TEST(FlightCycle, GivenPlaneWallAndIdealVehicle_WhenStepped_ThenMissionFlownToDone) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  std::vector<saflip::core::MissionEvent> events;
+  for (int i = 0; i < 3000 && rig.cycle.state() != MissionState::kDone; ++i) {
+    rig.step();
+    for (const auto& e : rig.drain_events()) {
+      events.push_back(e);
+    }
+  }
+  ASSERT_EQ(rig.cycle.state(), MissionState::kDone);
+  // 60 m of sweep at d_hov = 2 tan(34.7 deg) 20 m 0.2 = 5.5 m and 20 m of vertical switch at
+  // d_vov = 3.3 m take well over 15 planned steps.
+  EXPECT_GT(rig.vehicle.sent, 15U);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().reason, saflip::core::EventReason::kStarted);
+  bool vertical = false;
+  std::uint32_t landmarks = 0;
+  for (const auto& e : events) {
+    vertical = vertical || e.reason == saflip::core::EventReason::kVerticalSwitch;
+    landmarks += (e.reason == saflip::core::EventReason::kLandmarkReached ||
+                  e.reason == saflip::core::EventReason::kFirstLandmarkReached)
+                     ? 1U
+                     : 0U;
+  }
+  EXPECT_TRUE(vertical);
+  EXPECT_EQ(landmarks, 3U);
+  // Home: within the return tolerance of the start.
+  EXPECT_LT((rig.vehicle.pose().p_map_m - Eigen::Vector3d(0.0, 0.0, 10.0)).norm(), 0.5 + 1e-9);
+  std::size_t reached = 0;
+  for (const bool r : rig.frames) {
+    reached += r ? 1U : 0U;
+  }
+  EXPECT_GT(reached, 15U);
+  // Every inspection pose holds d_view = 20 m to the wall.
+  ASSERT_GT(rig.inspect_x_m.size(), 10U);
+  for (const double x : rig.inspect_x_m) {
+    EXPECT_NEAR(kWallX - x, rig.params.view.d_view_m, 0.1);
+  }
+}
+
+TEST(FlightCycle, GivenInspecting_WhenImuFallsSilent_ThenHoldWithStaleSensorWithinLimit) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  ASSERT_EQ(rig.cycle.state(), MissionState::kInspect);
+  rig.drain_events();
+  rig.imu.silent = true;
+  const std::int64_t silent_since = rig.t_ns;
+  while (rig.cycle.state() != MissionState::kHold && rig.t_ns - silent_since < 2'000'000'000) {
+    rig.step();
+  }
+  ASSERT_EQ(rig.cycle.state(), MissionState::kHold);
+  EXPECT_LE(rig.t_ns - silent_since, rig.params.safety.imu_max_age_ns + 20'000'000);
+  const auto events = rig.drain_events();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().reason, saflip::core::EventReason::kStaleSensor);
+  EXPECT_EQ(events.back().stale, saflip::core::StaleSensor::kImu);
+  // The IMU comes back: the mission resumes.
+  rig.imu.silent = false;
+  for (int i = 0; i < 10 && rig.cycle.state() == MissionState::kHold; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kInspect);
+}
+
+TEST(FlightCycle, GivenInspecting_WhenLidarFallsSilent_ThenHoldThenReturnAfterTimeout) {
+  Rig rig;
+  rig.params.safety.hold_timeout_ns = 1'000'000'000;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  rig.lidar.silent = true;
+  bool held = false;
+  for (int i = 0; i < 200 && rig.cycle.state() != MissionState::kReturn; ++i) {
+    rig.step();
+    held = held || rig.cycle.state() == MissionState::kHold;
+  }
+  EXPECT_TRUE(held);
+  EXPECT_EQ(rig.cycle.state(), MissionState::kReturn);
+}
+
+TEST(FlightCycle, GivenStartedMission_WhenStepped_ThenNoAllocationNoPageFault) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  for (int i = 0; i < 40; ++i) {  // start-up, first plans, first touch of every buffer
+    rig.step();
+    rig.drain_events();
+  }
+  ASSERT_NE(rig.cycle.state(), MissionState::kIdle);
+  saflip::test::AllocGuard guard;
+  for (int i = 0; i < 30; ++i) {
+    rig.step();
+  }
+  const auto stats = guard.stop();
+  EXPECT_TRUE(saflip::test::no_alloc_no_fault(stats));
+  EXPECT_TRUE(rig.cycle.last_frame().have_pose);
+}
+
+}  // namespace
