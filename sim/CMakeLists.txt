@@ -9,6 +9,7 @@ add_subdirectory(world)
 add_subdirectory(scoring)
 add_subdirectory(log)
 add_subdirectory(vehicle)
+add_subdirectory(report)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
 # tool/main.cpp; add its source and libraries below.
