@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Simulator libraries (DESIGN 7), one target per sub-folder.
 add_subdirectory(common)
+add_subdirectory(io)
 add_subdirectory(world)
 add_subdirectory(scoring)
 add_subdirectory(log)
@@ -25,3 +26,6 @@ target_link_libraries(saflip_cli PRIVATE saflip_drivers_socketcan saflip_drivers
 target_sources(saflip_cli PRIVATE tool/cmd_lidar.cpp tool/lidar_capture.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_drivers_velodyne saflip_drivers_ouster saflip_drivers_ouster_json
                                          saflip_drivers_pcap nlohmann_json::nlohmann_json)
+# saflip plan: offline what-if planning on a recorded cloud (planner core, YAML parameters, cloud readers).
+target_sources(saflip_cli PRIVATE tool/cmd_plan.cpp tool/plan_offline.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_core saflip_config saflip_sim_io nlohmann_json::nlohmann_json)
