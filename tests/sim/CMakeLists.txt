@@ -33,3 +33,6 @@ else()
 endif()
 saflip_add_test(NAME test_sim_vehicle SOURCES test_vehicle.cpp LIBS saflip_sim_vehicle)
 saflip_add_test(NAME test_sim_report SOURCES test_report.cpp LIBS saflip_sim_report saflip_sim_world)
+saflip_add_test(NAME test_sim_pipeline SOURCES test_pipeline.cpp
+  LIBS saflip_sim_report saflip_sim_log saflip_sim_vehicle saflip_sim_scoring saflip_sim_world)
+target_compile_definitions(test_sim_pipeline PRIVATE SAFLIP_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -103,6 +103,10 @@ std::string face_view(const ReportData& d) {
 std::string distance_view(const ReportData& d) {
   Range rt, rd;
   for (const auto& p : d.viewing_distance_series) { rt.add(p.x()); rd.add(p.y()); }
+  for (const auto& c : d.captures) {
+    rt.add(c.t_s);
+    if (c.d_true_m) rd.add(*c.d_true_m);
+  }
   rd.add(d.d_view_m);
   rt.pad(0.0, 1.0);
   rd.pad(0.1, 1.0);
@@ -114,12 +118,7 @@ std::string distance_view(const ReportData& d) {
   plot.polyline(d.viewing_distance_series, "#1565c0", 1.3);
   for (std::size_t i = 0; i < d.captures.size(); ++i) {
     const auto& c = d.captures[i];
-    if (c.viewing_distance_error_m) {
-      // Error only tells |d - d_view|; the series tells the side, so draw captures on it.
-      auto it = std::lower_bound(d.viewing_distance_series.begin(), d.viewing_distance_series.end(), c.t_s,
-                                 [](const Eigen::Vector2d& p, double t) { return p.x() < t; });
-      if (it != d.viewing_distance_series.end()) plot.circle({c.t_s, it->y()}, 2.5, error_colour(c.viewing_distance_error_m), capture_title(i, c));
-    }
+    if (c.d_true_m) plot.circle({c.t_s, *c.d_true_m}, 2.5, error_colour(c.viewing_distance_error_m), capture_title(i, c));
   }
   plot.text_px(80, 30, "d_view = " + num(d.d_view_m) + " m (dashed), captures as dots", "start", 10);
   return plot.str();
@@ -214,6 +213,7 @@ void add_scored_captures(ReportData& data, const World& world, const ScoringPara
     rc.pose = captures[i].pose;
     if (i < score.per_capture.size()) {
       const auto& cs = score.per_capture[i];
+      rc.d_true_m = cs.d_true_m;
       if (cs.d_true_m) rc.viewing_distance_error_m = std::abs(*cs.d_true_m - params.d_view_m);
       if (cs.forward_overlap) data.forward_overlaps.push_back(*cs.forward_overlap);
       if (cs.side_overlap) data.side_overlaps.push_back(*cs.side_overlap);

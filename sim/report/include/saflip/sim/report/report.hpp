@@ -41,7 +41,8 @@ std::string error_colour(std::optional<double> error_m);
 struct ReportCapture {
   double t_s = 0.0;
   core::ViewPose pose;
-  std::optional<double> viewing_distance_error_m;
+  std::optional<double> d_true_m;                  // true viewing distance (nullopt: no surface in view)
+  std::optional<double> viewing_distance_error_m;  // |d_true - d_view|
   std::vector<Eigen::Vector2d> footprint_unrolled;  // (s, z) polygon; empty when it missed the face
 };
 
@@ -57,7 +58,7 @@ struct ReportData {
   std::vector<std::vector<Eigen::Vector2d>> top_view_outlines_xy;  // e.g. toe and crest lines
   FaceUnroller unroller{{}};
   std::vector<ReportCapture> captures;
-  std::vector<Eigen::Vector2d> viewing_distance_series;  // (t_s, d_true_m)
+  std::vector<Eigen::Vector2d> viewing_distance_series;  // (t_s, true viewing distance in the frustum)
   double d_view_m = 20.0;
   double gamma_h = 0.8;
   std::vector<double> forward_overlaps;
