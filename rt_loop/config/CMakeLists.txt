@@ -7,5 +7,4 @@ saflip_add_library(NAME saflip_config
   SOURCES
     src/yaml_reader.cpp
     src/planner_config.cpp
-  DEPENDS saflip_core
-  PRIVATE_DEPENDS yaml-cpp)
+  DEPENDS saflip_core yaml-cpp)

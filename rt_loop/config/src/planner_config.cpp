@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "yaml_reader.hpp"
+#include "saflip/config/yaml_reader.hpp"
 
 namespace saflip::config {
 namespace {
@@ -149,8 +149,11 @@ bool read_waypoints(Reader& r, const YAML::Node& root, bool required, core::Miss
   return true;
 }
 
-bool read_all(Reader& r, const YAML::Node& root, bool waypoints_required, MissionFile& out) {
-  if (!r.map_keys(root, "", {"version", "planner", "filter", "mission", "safety", "geofence", "waypoints"})) {
+bool read_all(Reader& r, const YAML::Node& root, bool waypoints_required, MissionFile& out,
+              std::span<const char* const> extra_keys = {}) {
+  std::vector<const char*> keys{"version", "planner", "filter", "mission", "safety", "geofence", "waypoints"};
+  keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
+  if (!r.map_keys(root, "", keys)) {
     return false;
   }
   if (!root["version"]) {
@@ -225,6 +228,20 @@ bool read_file(const std::string& path, std::string& text, std::string& error) {
 }
 
 }  // namespace
+
+bool read_mission_document(detail::Reader& reader, const YAML::Node& root, std::span<const char* const> extra_keys,
+                           MissionFile& out) {
+  MissionFile parsed;
+  if (!read_all(reader, root, true, parsed, extra_keys)) {
+    return false;
+  }
+  out = parsed;
+  return true;
+}
+
+bool read_file_text(const std::string& path, std::string& text, std::string& error) {
+  return read_file(path, text, error);
+}
 
 bool parse_planner_params(const std::string& yaml_text, const std::string& name, core::PlannerParams& out,
                           std::string& error) {

@@ -1,4 +1,4 @@
-#include "yaml_reader.hpp"
+#include "saflip/config/yaml_reader.hpp"
 
 #include <cmath>
 #include <set>
@@ -13,7 +13,7 @@ std::string format_number(double v) {
   return s.str();
 }
 
-std::string options_text(std::initializer_list<const char*> options) {
+std::string options_text(std::span<const char* const> options) {
   std::string s;
   for (const char* o : options) {
     s += s.empty() ? "" : ", ";
@@ -79,7 +79,7 @@ std::string Reader::describe(const YAML::Node& n) {
   return "something else";
 }
 
-bool Reader::map_keys(const YAML::Node& n, const std::string& path, std::initializer_list<const char*> allowed) {
+bool Reader::map_keys(const YAML::Node& n, const std::string& path, std::span<const char* const> allowed) {
   if (!n.IsMap()) {
     return fail(n, path.empty() ? "(top level)" : path, "expected a map of keys, got " + describe(n));
   }
@@ -151,7 +151,7 @@ bool Reader::choice(const YAML::Node& map, const char* key, const std::string& p
       }
     }
   }
-  return fail(n, join(path, key), "expected one of: " + options_text(options) + ", got " + describe(n));
+  return fail(n, join(path, key), "expected one of: " + options_text(std::span<const char* const>(options.begin(), options.size())) + ", got " + describe(n));
 }
 
 bool Reader::tuples(const YAML::Node& map, const char* key, const std::string& path, std::size_t dims,

@@ -38,7 +38,10 @@
 //
 // Host and start-up code only (allocates, uses yaml-cpp). Thread-safe (no shared state).
 
+#include <span>
 #include <string>
+
+#include "saflip/config/yaml_reader.hpp"
 
 #include "saflip/core/mission.hpp"
 #include "saflip/core/planner_params.hpp"
@@ -62,5 +65,15 @@ bool load_mission(const std::string& path, MissionFile& out, std::string& error)
 bool parse_planner_params(const std::string& yaml_text, const std::string& name, core::PlannerParams& out,
                           std::string& error);
 bool parse_mission(const std::string& yaml_text, const std::string& name, MissionFile& out, std::string& error);
+
+/// For loaders of documents that embed a mission (the simulator's mission files): reads the
+/// sections above from an already parsed `root` whose top level may also hold `extra_keys`, which
+/// the caller reads itself. Waypoints required. Errors go to `reader`. May throw yaml-cpp
+/// exceptions on malformed nodes: call inside the caller's try block.
+bool read_mission_document(detail::Reader& reader, const YAML::Node& root, std::span<const char* const> extra_keys,
+                           MissionFile& out);
+
+/// Reads a whole file into `text`; false with "PATH: cannot open/read the file" in `error`.
+bool read_file_text(const std::string& path, std::string& text, std::string& error);
 
 }  // namespace saflip::config

@@ -1,11 +1,12 @@
 #pragma once
 // Checked reading of YAML nodes: every accessor either stores a valid value or records one message
-// "FILE:LINE: key 'a.b': expected ..., got ..." and returns false. Private to saflip_config.
+// "FILE:LINE: key 'a.b': expected ..., got ..." and returns false. Shared by saflip's YAML loaders (planner, mission, simulator).
 
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,10 @@ class Reader {
   [[nodiscard]] const std::string& file() const { return file_; }
 
   /// `n` must be a map whose keys are all in `allowed`, none twice.
-  bool map_keys(const YAML::Node& n, const std::string& path, std::initializer_list<const char*> allowed);
+  bool map_keys(const YAML::Node& n, const std::string& path, std::span<const char* const> allowed);
+  bool map_keys(const YAML::Node& n, const std::string& path, std::initializer_list<const char*> allowed) {
+    return map_keys(n, path, std::span<const char* const>(allowed.begin(), allowed.size()));
+  }
   /// Optional keys: absent leaves `out` unchanged and succeeds.
   bool number(const YAML::Node& map, const char* key, const std::string& path, const Range& r, double& out);
   bool integer(const YAML::Node& map, const char* key, const std::string& path, std::int64_t lo, std::int64_t hi,
