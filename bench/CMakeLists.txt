@@ -9,6 +9,9 @@ saflip_add_executable(NAME saflip_bench
 set_target_properties(saflip_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # Further benchmark sources are added by their owners, one line each:
 # target_sources(saflip_bench PRIVATE <file>.cpp)
+# BM_Decode/<model>: LiDAR decode + scan assembly, packets per second.
+target_sources(saflip_bench PRIVATE decode_bench.cpp)
+target_link_libraries(saflip_bench PRIVATE saflip_drivers_velodyne saflip_drivers_ouster)
 
 # The benchmark binary must run and its JSON must parse: CI checks the format, never the timing.
 if(SAFLIP_BUILD_TESTS)
@@ -18,3 +21,5 @@ if(SAFLIP_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke.json -P ${CMAKE_CURRENT_SOURCE_DIR}/json_smoke.cmake)
   set_tests_properties(bench_json_smoke PROPERTIES LABELS "unit;bench" TIMEOUT 300)
 endif()
+# BM_PlannerCycle/<points>/<N> and BM_PlannerCycleNanoflann/<points>/<N>: the whole planner cycle.
+target_sources(saflip_bench PRIVATE planner_bench.cpp)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "saflip/lidar/bytes.hpp"
+
 namespace saflip::drivers::ouster {
 
 bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
@@ -25,18 +27,6 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
     cos_enc_[c] = static_cast<float>(std::cos(th));
     sin_enc_[c] = static_cast<float>(std::sin(th));
   }
-  cos_beam_az_.resize(n);
-  sin_beam_az_.resize(n);
-  cos_alt_.resize(n);
-  sin_alt_.resize(n);
-  for (std::uint32_t b = 0; b < n; ++b) {
-    const double ta = -2.0 * std::numbers::pi * info.beam_azimuth_deg[b] / 360.0;
-    const double phi = 2.0 * std::numbers::pi * info.beam_altitude_deg[b] / 360.0;
-    cos_beam_az_[b] = static_cast<float>(std::cos(ta));
-    sin_beam_az_[b] = static_cast<float>(std::sin(ta));
-    cos_alt_[b] = static_cast<float>(std::cos(phi));
-    sin_alt_[b] = static_cast<float>(std::sin(phi));
-  }
   const auto& t = info.lidar_to_sensor_transform;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
@@ -45,6 +35,29 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
     trans_mm_[r] = static_cast<float>(t[static_cast<std::size_t>(4 * r + 3)]);
   }
   n_mm_ = static_cast<float>(info.lidar_origin_to_beam_origin_mm);
+  // With ce = cos(theta_e), se = sin(theta_e), ca/sa = cos/sin(theta_a), cl/sl = cos/sin(phi):
+  //   x = (r-n) cl (ce ca - se sa) + n ce,  y = (r-n) cl (se ca + ce sa) + n se,  z = (r-n) sl
+  // so p = (r-n) [ce (cl ca, cl sa, 0) + se (-cl sa, cl ca, 0) + (0, 0, sl)] + n (ce, se, 0); after
+  // p_sensor = R p + t (mm -> m) everything but (r-n) is a per-beam or per-column constant.
+  const Eigen::Matrix3d rot_m = rot_.cast<double>() * 1e-3;
+  beams_.resize(n);
+  for (std::uint32_t b = 0; b < n; ++b) {
+    const double ta = -2.0 * std::numbers::pi * info.beam_azimuth_deg[b] / 360.0;
+    const double phi = 2.0 * std::numbers::pi * info.beam_altitude_deg[b] / 360.0;
+    const double ca = std::cos(ta), sa = std::sin(ta), cl = std::cos(phi), sl = std::sin(phi);
+    beams_[b].u = (rot_m * Eigen::Vector3d(cl * ca, cl * sa, 0)).cast<float>();
+    beams_[b].v = (rot_m * Eigen::Vector3d(-cl * sa, cl * ca, 0)).cast<float>();
+    beams_[b].w = (rot_m * Eigen::Vector3d(0, 0, sl)).cast<float>();
+    beams_[b].ring = order_.ring_of_beam[b];
+  }
+  offset_m_.resize(w);
+  const double n_mm = info.lidar_origin_to_beam_origin_mm;
+  for (std::uint32_t c = 0; c < w; ++c) {
+    const double th = 2.0 * std::numbers::pi * (1.0 - static_cast<double>(c) / w);
+    const Eigen::Vector3d o = rot_m * Eigen::Vector3d(n_mm * std::cos(th), n_mm * std::sin(th), 0) +
+                              trans_mm_.cast<double>() * 1e-3;
+    offset_m_[c] = o.cast<float>();
+  }
   received_.assign(w, 0);
   window_columns_ = info.column_window_first <= info.column_window_last
                         ? info.column_window_last - info.column_window_first + 1
@@ -60,22 +73,28 @@ bool ScanAssembler::in_window(std::uint32_t c) const {
              : c >= info_.column_window_first || c <= info_.column_window_last;
 }
 
+namespace {
+
+// One point by the regrouped formula (see init). Inline: it runs for every point of every packet.
+inline Eigen::Vector3f beam_point_m(float ce, float se, const Eigen::Vector3f& u, const Eigen::Vector3f& v,
+                                    const Eigen::Vector3f& w, const Eigen::Vector3f& offset_m, float along_mm) {
+  return along_mm * (ce * u + se * v + w) + offset_m;
+}
+
+}  // namespace
+
 Eigen::Vector3f ScanAssembler::point_m(std::uint32_t beam, std::uint32_t column, std::uint32_t range_mm) const {
-  const float r = static_cast<float>(range_mm);
-  const float ce = cos_enc_[column];
-  const float se = sin_enc_[column];
-  // cos/sin(theta_e + theta_a) by the angle-sum identities: no trig per point.
-  const float c_sum = ce * cos_beam_az_[beam] - se * sin_beam_az_[beam];
-  const float s_sum = se * cos_beam_az_[beam] + ce * sin_beam_az_[beam];
-  const float rr = (r - n_mm_) * cos_alt_[beam];
-  const Eigen::Vector3f p_lidar_mm(rr * c_sum + n_mm_ * ce, rr * s_sum + n_mm_ * se, (r - n_mm_) * sin_alt_[beam]);
-  return (rot_ * p_lidar_mm + trans_mm_) * 1e-3F;
+  const Beam& b = beams_[beam];
+  return beam_point_m(cos_enc_[column], sin_enc_[column], b.u, b.v, b.w, offset_m_[column],
+                      static_cast<float>(range_mm) - n_mm_);
 }
 
 void ScanAssembler::begin_scan(std::uint16_t frame_id, std::int64_t t_recv_ns) {
   hal::LidarScan& s = scans_[cur_];
   s.reset(info_.pixels_per_column);
-  s.set_invalid_grid(info_.columns_per_frame);
+  // Columns are written as they arrive; finish_scan() invalidates the ones that never did, so a
+  // frame costs no full-grid pass.
+  s.set_columns_unfilled(info_.columns_per_frame);
   s.meta.t_ns = t_recv_ns;
   s.meta.frame_id = frame_id;
   std::fill(received_.begin(), received_.end(), std::uint8_t{0});
@@ -90,6 +109,11 @@ void ScanAssembler::begin_scan(std::uint16_t frame_id, std::int64_t t_recv_ns) {
 void ScanAssembler::finish_scan() {
   hal::LidarScan& s = scans_[cur_];
   const std::uint32_t lost = window_columns_ - received_count_;
+  for (std::uint32_t c = 0; c < info_.columns_per_frame; ++c) {
+    if (received_[c] == 0) {
+      s.invalidate_column(c);
+    }
+  }
   s.meta.sequence = sequence_++;
   s.meta.packets_used = packets_;
   s.meta.lost_columns = lost;
@@ -152,6 +176,7 @@ bool ScanAssembler::add(std::span<const std::uint8_t> payload, std::int64_t t_re
   }
   hal::LidarScan& s = scans_[cur_];
   const std::uint32_t n = info_.pixels_per_column;
+  const std::uint32_t range_mask = info_.profile == Profile::kLegacy ? 0xFFFFFU : 0x7FFFFU;
   bool used = false;
   for (std::uint32_t c = 0; c < fmt_.columns_per_packet; ++c) {
     const ColumnFields col = view.column(c);
@@ -180,14 +205,24 @@ bool ScanAssembler::add(std::span<const std::uint8_t> payload, std::int64_t t_re
       }
       continue;
     }
-    for (std::uint32_t b = 0; b < n; ++b) {
-      const PixelFields px = view.pixel(c, b);
-      const std::size_t i = base + order_.ring_of_beam[b];
-      if (px.range_mm == 0) {
+    // Hot loop: read range and reflectivity straight from the pixel bytes; locals keep the tables
+    // out of reach of the scan's float stores (no reloads for possible aliasing).
+    const std::uint8_t* px = payload.data() + fmt_.header_bytes + c * fmt_.column_bytes + fmt_.column_header_bytes;
+    const float ce = cos_enc_[m];
+    const float se = sin_enc_[m];
+    const float n_mm = n_mm_;
+    const Eigen::Vector3f offset = offset_m_[m];
+    const Beam* beams = beams_.data();
+    for (std::uint32_t b = 0; b < n; ++b, px += 12) {
+      const std::uint32_t mm = lidar::le32(px) & range_mask;
+      const Beam& bm = beams[b];
+      const std::size_t i = base + bm.ring;
+      if (mm == 0) {
         s.set_invalid(i, t_off);
         continue;
       }
-      s.set_point(i, point_m(b, m, px.range_mm), static_cast<float>(px.range_mm) * 1e-3F, px.reflectivity, t_off);
+      const auto r = static_cast<float>(mm);
+      s.set_point(i, beam_point_m(ce, se, bm.u, bm.v, bm.w, offset, r - n_mm), r * 1e-3F, px[4], t_off);
     }
   }
   if (used) {

@@ -145,6 +145,18 @@ class LidarScan {
     return true;
   }
 
+  /// Sets the column count WITHOUT touching the points: for drivers that write every column of a
+  /// fixed grid themselves (and invalidate the ones that never arrived). Returns false when it
+  /// exceeds the capacity. No allocation, O(1).
+  bool set_columns_unfilled(std::uint32_t columns) {
+    if (columns > column_capacity()) {
+      return false;
+    }
+    columns_ = columns;
+    return true;
+  }
+
+  /// Marks every point of column c invalid. No allocation, O(rings).
   void invalidate_column(std::uint32_t c) {
     const std::size_t base = static_cast<std::size_t>(c) * rings_;
     for (std::uint32_t r = 0; r < rings_; ++r) {

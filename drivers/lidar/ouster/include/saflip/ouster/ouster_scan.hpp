@@ -67,8 +67,15 @@ class ScanAssembler {
   std::array<hal::LidarScan, 2> scans_{};
   std::size_t cur_ = 0, done_ = 1;
   std::vector<float> cos_enc_, sin_enc_;             // by column
-  std::vector<float> cos_beam_az_, sin_beam_az_;     // by beam, of theta_a
-  std::vector<float> cos_alt_, sin_alt_;             // by beam
+  std::vector<Eigen::Vector3f> offset_m_;           // by column: R n (cos, sin, 0) + t, in m
+  // Per beam, the formula regrouped so a point costs three multiply-adds per axis:
+  //   p_m = (r - n) * (cos(theta_e) u + sin(theta_e) v + w) + offset(column)
+  // with u, v, w already rotated by lidar_to_sensor and scaled to metres (derivation in .cpp).
+  struct Beam {
+    Eigen::Vector3f u, v, w;
+    std::uint32_t ring;
+  };
+  std::vector<Beam> beams_;  // by beam: one cache line holds several, read in order per column
   Eigen::Matrix3f rot_ = Eigen::Matrix3f::Identity();  // lidar_to_sensor rotation
   Eigen::Vector3f trans_mm_ = Eigen::Vector3f::Zero();
   float n_mm_ = 0.0F;
