@@ -21,5 +21,3 @@ if(SAFLIP_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke.json -P ${CMAKE_CURRENT_SOURCE_DIR}/json_smoke.cmake)
   set_tests_properties(bench_json_smoke PROPERTIES LABELS "unit;bench" TIMEOUT 300)
 endif()
-# BM_PlannerCycle/<points>/<N> and BM_PlannerCycleNanoflann/<points>/<N>: the whole planner cycle.
-target_sources(saflip_bench PRIVATE planner_bench.cpp)
