@@ -60,6 +60,13 @@ bool Ipv4Reassembler::init(std::size_t slots, std::int64_t timeout_ns) {
   if (slots == 0) {
     return false;
   }
+  timeout_ns_ = timeout_ns;
+  if (slots_.size() == slots) {
+    for (Slot& s : slots_) {
+      s.used = false;  // reopening a reader: keep the buffers
+    }
+    return true;
+  }
   slots_.assign(slots, Slot{});
   for (Slot& s : slots_) {
     s.data.assign(kMaxDatagram, 0);

@@ -62,9 +62,14 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
   window_columns_ = info.column_window_first <= info.column_window_last
                         ? info.column_window_last - info.column_window_first + 1
                         : w - info.column_window_first + info.column_window_last + 1;
+  reset();
+  return true;
+}
+
+void ScanAssembler::reset() {
   counters_ = {};
   in_scan_ = have_emitted_ = false;
-  return true;
+  sequence_ = 0;
 }
 
 bool ScanAssembler::in_window(std::uint32_t c) const {

@@ -41,9 +41,15 @@ bool ScanAssembler::init(const ScanConfig& cfg) {
     sin_vert_[l] = static_cast<float>(std::sin(w));
   }
   ring_of_laser_ = ring_of_laser(cfg.model);
+  reset();
+  return true;
+}
+
+void ScanAssembler::reset() {
   counters_ = {};
   in_scan_ = have_prev_ = false;
-  return true;
+  sequence_ = 0;
+  rpm_ = 0.0;
 }
 
 std::uint32_t ScanAssembler::offset_in_scan_ns(std::uint32_t packet_us, std::uint32_t in_packet_ns) const {

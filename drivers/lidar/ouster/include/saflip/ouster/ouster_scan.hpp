@@ -45,6 +45,10 @@ class ScanAssembler {
   /// Ends the scan in progress (end of capture). Returns true when one was emitted.
   bool flush();
 
+  /// Forgets the scan in progress, the last emitted frame and the counters (sensor restarted).
+  /// No allocation, O(1).
+  void reset();
+
   /// The sensor-frame point of beam `beam` at column `column` for a raw range (mm), in metres,
   /// by the formula above. For the simulator and tests. No allocation, O(1).
   [[nodiscard]] Eigen::Vector3f point_m(std::uint32_t beam, std::uint32_t column, std::uint32_t range_mm) const;

@@ -55,6 +55,10 @@ class ScanAssembler {
   /// held at least one column. No allocation.
   bool flush();
 
+  /// Forgets the scan in progress, the timing history and the counters (sensor restarted).
+  /// No allocation, O(1).
+  void reset();
+
   [[nodiscard]] const hal::LidarScan& completed() const { return scans_[done_]; }
   [[nodiscard]] const hal::LidarCounters& counters() const { return counters_; }
   hal::LidarCounters& counters() { return counters_; }
