@@ -38,6 +38,12 @@ bool load(const std::string& path, std::vector<Transfer>& out) {
     }
     try {
       const json j = json::parse(line);
+      for (const char* key : {"type", "source_node_id", "priority", "transfer_id", "fields"}) {
+        if (!j.is_object() || !j.contains(key)) {
+          throw std::invalid_argument(std::string("missing key \"") + key +
+                                      "\" (expected type, source_node_id, priority, transfer_id, fields)");
+        }
+      }
       const auto type = j.at("type").get<std::string>();
       std::array<std::uint8_t, dc::kMaxTransferPayload> payload{};
       std::uint16_t id = 0;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "saflip/dronecan/crc.hpp"
-#include "saflip/dronecan/imu_source.hpp"
+#include "saflip/can_imu/dronecan_imu_source.hpp"
 #include "saflip/dronecan/transport.hpp"
 #include "saflip/test/alloc_guard.hpp"
 

@@ -10,11 +10,12 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-set(SAFLIP_HIL_TARGETS saflip_cli hil_imu_probe)
+set(SAFLIP_HIL_TARGETS saflip_cli hil_imu_probe hil_socketcan_probe)
 
 if(SAFLIP_HIL_NESTED OR NOT SAFLIP_SANITIZE)
   saflip_add_executable(NAME hil_imu_probe SOURCES imu_probe.cpp
-    DEPENDS saflip_drivers_socketcan saflip_drivers_dronecan CLI11::CLI11 nlohmann_json::nlohmann_json)
+    DEPENDS saflip_drivers_socketcan saflip_drivers_can_imu CLI11::CLI11 nlohmann_json::nlohmann_json)
+  saflip_add_executable(NAME hil_socketcan_probe SOURCES socketcan_probe.cpp DEPENDS saflip_drivers_socketcan)
 endif()
 if(SAFLIP_HIL_NESTED)
   return()  # the nested build only provides binaries
@@ -34,22 +35,29 @@ if(SAFLIP_SANITIZE)
     BUILD_ALWAYS ON)
   set(SAFLIP_HIL_SAFLIP ${hil_bin}/bin/saflip)
   set(SAFLIP_HIL_IMU_PROBE ${hil_bin}/tests/hil/hil_imu_probe)
+  set(SAFLIP_HIL_SOCKETCAN_PROBE ${hil_bin}/tests/hil/hil_socketcan_probe)
 else()
   set(SAFLIP_HIL_SAFLIP $<TARGET_FILE:saflip_cli>)
   set(SAFLIP_HIL_IMU_PROBE $<TARGET_FILE:hil_imu_probe>)
+  set(SAFLIP_HIL_SOCKETCAN_PROBE $<TARGET_FILE:hil_socketcan_probe>)
 endif()
 
 set(SAFLIP_HIL_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh)
-# saflip_add_hil_test(NAME <test> SCENARIO <script> [ARGS ...] [TIMEOUT s] [EXPECT_EXIT code])
+# saflip_add_hil_test(NAME <test> SCENARIO <script> [ARGS ...] [MODULES ko ...] [TIMEOUT s]
+#                     [EXPECT_EXIT code])
 # Runs the scenario through hil_run.sh; EXPECT_EXIT turns a test of the runner itself around: it
 # passes only when the runner exits with exactly that code.
 function(saflip_add_hil_test)
-  cmake_parse_arguments(ARG "" "NAME;SCENARIO;TIMEOUT;EXPECT_EXIT" "ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;SCENARIO;TIMEOUT;EXPECT_EXIT" "ARGS;MODULES" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 50)
   endif()
   set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${ARG_NAME})
-  set(cmd ${SAFLIP_HIL_RUNNER} --timeout ${ARG_TIMEOUT} --work ${work} -- ${ARG_SCENARIO} ${ARG_ARGS})
+  set(mods)
+  foreach(m ${ARG_MODULES})
+    list(APPEND mods --module ${m})
+  endforeach()
+  set(cmd ${SAFLIP_HIL_RUNNER} --timeout ${ARG_TIMEOUT} --work ${work} ${mods} -- ${ARG_SCENARIO} ${ARG_ARGS})
   if(DEFINED ARG_EXPECT_EXIT)
     set(cmd ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh ${ARG_EXPECT_EXIT} ${cmd})
   endif()
@@ -69,3 +77,6 @@ saflip_add_hil_test(NAME hil_imu_sim_to_source SCENARIO ${s}/imu_sim_to_source.s
 # Scenario 2: can-utils interoperation on golden.json.
 saflip_add_hil_test(NAME hil_can_utils_interop SCENARIO ${s}/can_utils_interop.sh
   ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_SHARED_DATA}/dronecan/golden.json ${CMAKE_CURRENT_SOURCE_DIR}/golden_interop.py)
+# The SocketCAN driver itself: FD, timestamps, filters, kernel drops, error frames, ENOBUFS, reopen.
+saflip_add_hil_test(NAME hil_socketcan_driver SCENARIO ${s}/socketcan_driver.sh ARGS ${SAFLIP_HIL_SOCKETCAN_PROBE}
+  MODULES net/sched/sch_plug.ko)

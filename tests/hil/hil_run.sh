@@ -2,7 +2,7 @@
 # HIL runner (DESIGN 10): runs one scenario script with a working vcan interface, and exits with
 # the scenario's exit code.
 #
-#   hil_run.sh [--mode auto|direct|uml] [--timeout S] [--work DIR] -- SCENARIO [ARGS...]
+#   hil_run.sh [--mode auto|direct|uml] [--timeout S] [--work DIR] [--module KO]... -- SCENARIO [ARGS...]
 #
 # The scenario gets HIL_IFACE (a vcan interface that is up), HIL_WORK (a scratch directory on the
 # host filesystem, kept after the run) and HIL_MODE; `lo` is up. It passes by exiting 0.
@@ -13,6 +13,8 @@
 #         scenario as the guest's init. UML's own exit code does not carry the scenario's, so the
 #         guest writes it to HIL_WORK/result, which this runner reads after the guest powers off.
 # auto:   direct when possible, else uml.
+# --module: an extra kernel module to load in the guest after the CAN modules, as a path under
+#         the UML modules' kernel/ folder (e.g. net/sched/sch_plug.ko); direct mode uses modprobe.
 #
 # Exit codes: the scenario's; 124 timeout or no result; 125 the runner could not set up (bad
 # usage, no vcan and no UML). Never 0 unless the scenario itself exited 0.
@@ -21,11 +23,13 @@ set -u
 mode=auto
 timeout_s=50
 work=""
+modules=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) mode="$2"; shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
+    --module) modules="$modules $2"; shift 2 ;;
     --) shift; break ;;
     *) echo "hil_run: unknown option $1 (expected --mode, --timeout, --work, then -- SCENARIO)" >&2; exit 125 ;;
   esac
@@ -58,6 +62,7 @@ run_direct() {
   iface="shil$$"
   ip link add dev "$iface" type vcan 2>/dev/null || return 1
   ip link set "$iface" up || { ip link del "$iface"; return 1; }
+  for m in $modules; do modprobe "$(basename "$m" .ko)" 2>/dev/null; done
   echo "hil_run: direct mode on $iface"
   HIL_IFACE="$iface" HIL_WORK="$work" HIL_MODE=direct timeout -k 5 "$timeout_s" sh "$scenario" "$@" \
     >"$work/scenario.log" 2>&1
@@ -85,7 +90,7 @@ mount -t tmpfs tmpfs /run
 mods=/usr/lib/uml/modules/\$(uname -r)/kernel
 setup_ok=1
 # No kmod on these machines: load modules with finit_module(2) from python3.
-for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do
+for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko$modules; do
   python3 -c 'import ctypes, os, sys
 libc = ctypes.CDLL(None, use_errno=True)
 fd = os.open(sys.argv[1], os.O_RDONLY)

@@ -17,7 +17,7 @@
 #include <sstream>
 #include <vector>
 
-#include "saflip/dronecan/imu_source.hpp"
+#include "saflip/can_imu/dronecan_imu_source.hpp"
 #include "saflip/socketcan/socketcan.hpp"
 
 namespace dc = saflip::drivers::can::dronecan;

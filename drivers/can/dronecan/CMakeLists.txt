@@ -1,4 +1,4 @@
-# saflip_drivers_dronecan: DroneCAN (UAVCAN v0) codec, reassembly and the RawIMU-backed IMU source.
+# saflip_drivers_dronecan: DroneCAN (UAVCAN v0) codec and reassembly, NodeStatus publishing.
 # Pure: no sockets, no exceptions, no allocation on receive (notes/can-dronecan.md).
 saflip_add_library(NAME saflip_drivers_dronecan REALTIME
   SOURCES
@@ -8,6 +8,5 @@ saflip_add_library(NAME saflip_drivers_dronecan REALTIME
     src/transport.cpp
     src/reassembler.cpp
     src/messages.cpp
-    src/imu_source.cpp
     src/node_status_publisher.cpp
   DEPENDS saflip_hal saflip_core)

@@ -1,6 +1,7 @@
 # saflip_drivers_socketcan: hal::CanBus on Linux raw CAN sockets (notes/can-dronecan.md section 3).
-# Compiled without exceptions: it sits on the real-time path.
-saflip_add_library(NAME saflip_drivers_socketcan REALTIME
+# Not a REALTIME (no-RTTI) target: it implements hal::CanBus, whose type information RTTI users
+# (tools, tests, UBSan) need. It never throws.
+saflip_add_library(NAME saflip_drivers_socketcan
   SOURCES
     src/socketcan.cpp
     src/frame_codec.cpp

@@ -5,14 +5,15 @@
 namespace saflip::drivers::can::dronecan {
 
 std::uint16_t crc16_add(std::uint16_t crc, std::span<const std::uint8_t> bytes) {
+  std::uint32_t c = crc;
   for (const std::uint8_t b : bytes) {
-    crc = static_cast<std::uint16_t>(crc ^ (b << 8));
+    c ^= static_cast<std::uint32_t>(b) << 8U;
     for (int i = 0; i < 8; ++i) {
-      crc = (crc & 0x8000U) != 0 ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021U)
-                                 : static_cast<std::uint16_t>(crc << 1);
+      c = (c & 0x8000U) != 0 ? ((c << 1U) ^ 0x1021U) : (c << 1U);
     }
+    c &= 0xFFFFU;
   }
-  return crc;
+  return static_cast<std::uint16_t>(c);
 }
 
 std::uint16_t crc_seed(std::uint64_t signature) {

@@ -1,4 +1,4 @@
-#include "saflip/dronecan/imu_source.hpp"
+#include "saflip/can_imu/dronecan_imu_source.hpp"
 
 #include <algorithm>
 
