@@ -140,22 +140,44 @@ RayHit World::cast(const Ray& ray) const {
 
 bool World::cast_batch(std::span<const Ray> rays, std::span<RayHit> hits) const {
   if (rays.size() != hits.size()) return false;
-  constexpr std::size_t kBlock = 256;
-  std::array<RTCRayHit, kBlock> buffer;  // 20 KiB of stack; RTCRayHit is 16-byte aligned
+  // Packets of 16 consecutive rays: a scan's consecutive rays fan out from one origin, so a
+  // packet traverses the BVH together (SIMD over the rays). Measured faster than both the
+  // stream API and single rays (bench BM_WorldCastBatch vs BM_WorldCastSingle).
+  constexpr std::size_t kPacket = 16;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // scans fan out from one origin
-  for (std::size_t start = 0; start < rays.size(); start += kBlock) {
-    const std::size_t n = std::min(kBlock, rays.size() - start);
-    for (std::size_t i = 0; i < n; ++i) fill_ray(rays[start + i], buffer[i]);
-    rtcIntersect1M(impl_->scene, &ctx, buffer.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[kPacket];
+  for (std::size_t start = 0; start < rays.size(); start += kPacket) {
+    const std::size_t n = std::min(kPacket, rays.size() - start);
+    for (std::size_t i = 0; i < kPacket; ++i) {
+      const Ray& r = rays[start + std::min(i, n - 1)];  // pad with the last ray, masked off
+      valid[i] = i < n ? -1 : 0;
+      packet.ray.org_x[i] = r.origin_m.x();
+      packet.ray.org_y[i] = r.origin_m.y();
+      packet.ray.org_z[i] = r.origin_m.z();
+      packet.ray.dir_x[i] = r.direction.x();
+      packet.ray.dir_y[i] = r.direction.y();
+      packet.ray.dir_z[i] = r.direction.z();
+      packet.ray.tnear[i] = r.t_min;
+      packet.ray.tfar[i] = r.t_max;
+      packet.ray.time[i] = 0.0F;
+      packet.ray.mask[i] = 0xFFFFFFFFU;
+      packet.ray.id[i] = static_cast<unsigned>(i);
+      packet.ray.flags[i] = 0;
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &ctx, &packet);
     for (std::size_t i = 0; i < n; ++i) {
       RayHit& out = hits[start + i];
       out = RayHit{};
-      if (buffer[i].hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-        out.distance = buffer[i].ray.tfar;
-        out.triangle = buffer[i].hit.primID;
-        out.normal = impl_->normals[buffer[i].hit.primID];
+      if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+        out.distance = packet.ray.tfar[i];
+        out.triangle = packet.hit.primID[i];
+        out.normal = impl_->normals[packet.hit.primID[i]];
       }
     }
   }

@@ -53,7 +53,8 @@ class World {
 
   /// A batch of rays (e.g. a LiDAR scan's 65,536) in one call: hits[i] answers rays[i].
   /// Returns false, touching nothing, when the spans differ in size. No allocation: rays go to
-  /// Embree's stream API in blocks of a fixed stack buffer. O(rays log triangles).
+  /// Embree in SIMD packets of 16 consecutive rays (order rays so neighbours are coherent, as a
+  /// scan's are). O(rays log triangles).
   bool cast_batch(std::span<const Ray> rays, std::span<RayHit> hits) const;
 
   /// True when anything blocks the segment from `from` to `to` (shortened by `margin_m` at the
