@@ -29,3 +29,7 @@ saflip_add_test(NAME test_lidar_cli
   LABELS golden)
 target_compile_definitions(test_lidar_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
 add_dependencies(test_lidar_cli saflip_cli)
+
+saflip_add_test(NAME test_udp_lidar_source
+  SOURCES test_udp_lidar_source.cpp
+  LIBS saflip_drivers_lidar_udp saflip_test_support)
