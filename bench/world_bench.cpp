@@ -86,7 +86,7 @@ void BM_TrueViewingDistance(benchmark::State& state) {
                                                                 static_cast<int>(state.range(0))));
   }
 }
-BENCHMARK(BM_TrueViewingDistance)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrueViewingDistance)->Arg(9)->Arg(17)->Unit(benchmark::kMicrosecond);
 
 void BM_ImageOverlap(benchmark::State& state) {
   const World& w = pit_world();

@@ -51,7 +51,6 @@ TEST(Pipeline, GivenAScriptedTwoRowInspectionOfTheRecededPitWallThenTheMetricsMe
   prm.d_view_m = 20.0;
   prm.overlap_grid_u = 24;
   prm.overlap_grid_v = 16;
-  prm.distance_grid = 17;
   const double gamma = 0.8;
   const double d_hov = 2.0 * std::tan(0.5 * prm.camera.hfov_rad) * prm.d_view_m * (1.0 - gamma);
   const double d_vov = 2.0 * std::tan(0.5 * prm.camera.vfov_rad) * prm.d_view_m * (1.0 - gamma);

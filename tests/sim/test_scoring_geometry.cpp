@@ -48,6 +48,34 @@ TEST(ViewingDistance, GivenACameraFacingAwayThenNoSurfaceIsInView) {
   EXPECT_FALSE(true_viewing_distance(*w, cam, at(0, -20, 60, -kNorth), 50.0).has_value());
 }
 
+TEST(ViewingDistance, GivenABenchedRoughWallThenTheRefinedSearchMatchesADenseRayGrid) {
+  PitWallParams p;
+  p.length_m = 60.0;
+  std::string error;
+  const auto w = World::create(make_pit_wall(p), error);
+  ASSERT_NE(w, nullptr) << error;
+  const CameraModel cam;
+  for (const core::ViewPose& pose : {at(0, -15, 14), at(5, -12, 20, kNorth + 20 * kDeg), at(-8, -18, 26, kNorth - 25 * kDeg),
+                                     at(3, -10, 8, kNorth + 40 * kDeg)}) {
+    // Reference: the minimum over a dense 161 x 161 edge-inclusive grid.
+    const CameraFrame f(cam, pose);
+    double dense = 1e30;
+    for (int i = 0; i < 161; ++i) {
+      for (int j = 0; j < 161; ++j) {
+        Ray r;
+        r.origin_m = pose.p_map_m.cast<float>();
+        r.direction = f.ray(grid_edge(i, 161), grid_edge(j, 161)).normalized().cast<float>();
+        const RayHit h = w->cast(r);
+        if (h.hit()) dense = std::min(dense, static_cast<double>(h.distance));
+      }
+    }
+    const auto refined = true_viewing_distance(*w, cam, pose, 200.0);
+    ASSERT_TRUE(refined.has_value());
+    EXPECT_LT(*refined, dense + 0.02) << pose.p_map_m.transpose();
+    EXPECT_GT(*refined, dense - 0.2) << pose.p_map_m.transpose();  // finer than the dense grid, never far off
+  }
+}
+
 TEST(Overlap, GivenTwoImagesShiftedAlongTheWallThenOverlapIsOneMinusShiftOverFootprint) {
   const auto w = wall_world();
   const CameraModel cam;

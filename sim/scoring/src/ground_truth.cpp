@@ -24,16 +24,34 @@ std::optional<double> true_viewing_distance(const World& world, const CameraMode
   const CameraFrame f(cam, body);
   SurfacePoint sp;
   if (world.nearest(body.p_map_m, max_range_m, sp) && f.in_frustum(sp.p_map_m)) return sp.distance_m;
+  // Coarse to fine: an edge-inclusive grid over the image, then twice more over a window of two
+  // cells around the best ray (clamped to the image, so the image edges stay sampled).
+  const int n = std::max(grid, 3);
   double best = std::numeric_limits<double>::infinity();
-  const int n = std::max(grid, 2);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const Eigen::Vector3d d = f.ray(grid_edge(i, n), grid_edge(j, n)).normalized();
-      const RayHit h = cast_from(world, f.origin_m, d, max_range_m);
-      if (h.hit()) best = std::min(best, static_cast<double>(h.distance));
+  double best_u = 0.0, best_v = 0.0;
+  double u0 = -1.0, u1 = 1.0, v0 = -1.0, v1 = 1.0;
+  for (int level = 0; level < 3; ++level) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const double u = u0 + (u1 - u0) * i / (n - 1);
+        const double v = v0 + (v1 - v0) * j / (n - 1);
+        const Eigen::Vector3d d = f.ray(u, v).normalized();
+        const RayHit h = cast_from(world, f.origin_m, d, max_range_m);
+        if (h.hit() && static_cast<double>(h.distance) < best) {
+          best = static_cast<double>(h.distance);
+          best_u = u;
+          best_v = v;
+        }
+      }
     }
+    if (!std::isfinite(best)) return std::nullopt;
+    const double hu = 2.0 * (u1 - u0) / (n - 1);
+    const double hv = 2.0 * (v1 - v0) / (n - 1);
+    u0 = std::max(-1.0, best_u - hu);
+    u1 = std::min(1.0, best_u + hu);
+    v0 = std::max(-1.0, best_v - hv);
+    v1 = std::min(1.0, best_v + hv);
   }
-  if (!std::isfinite(best)) return std::nullopt;
   return best;
 }
 

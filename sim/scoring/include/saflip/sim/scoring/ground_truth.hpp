@@ -18,12 +18,12 @@
 namespace saflip::sim {
 
 /// d_true: distance from the camera to the nearest true surface point inside its view frustum.
-/// Exact when the unconstrained nearest point lies in the frustum; otherwise the minimum over an
-/// edge-inclusive grid of grid x grid rays (the nearest point in a frustum is its first hit
-/// along some ray, so the grid converges to it). nullopt when no surface is in view within
-/// max_range_m. O(log T) or O(grid^2) casts; no allocation.
+/// Exact when the unconstrained nearest point lies in the frustum; otherwise the minimum over
+/// rays (the nearest point in a frustum is the first hit along some ray): an edge-inclusive
+/// grid x grid over the image, refined twice around the best ray. nullopt when no surface is in
+/// view within max_range_m. One nearest query, or 3 grid^2 casts; no allocation.
 std::optional<double> true_viewing_distance(const World& world, const CameraModel& cam, const core::ViewPose& body,
-                                            double max_range_m, int grid = 65);
+                                            double max_range_m, int grid = 17);
 
 /// True when surface point p (with outward unit normal n) is visible from the camera: inside its
 /// frustum, facing it, and not occluded. No allocation; one occlusion ray.

@@ -21,7 +21,7 @@ struct ScoringParams {
   double max_range_m = 120.0;      // camera rays beyond this see nothing
   double coverage_factor = 1.5;    // a sample counts when seen from within factor x d_view
   double home_tolerance_m = 1.0;   // "returned home": final true position this close to the start
-  int distance_grid = 65;
+  int distance_grid = 17;  // per refinement level (true_viewing_distance)
   int overlap_grid_u = 48;
   int overlap_grid_v = 32;
 };
