@@ -44,7 +44,8 @@ void BM_Decode_vlp16(benchmark::State& state) {
   const auto& packets = vlp16_packets();
   v::ScanAssembler assembler;
   assembler.init({v::Model::kVlp16});
-  const auto cycle_us = static_cast<std::uint32_t>(static_cast<double>(packets.size()) * v::packet_period_us(v::ReturnMode::kStrongest));
+  const auto cycle_us =
+      static_cast<std::uint32_t>(static_cast<double>(packets.size()) * v::packet_period_us(v::ReturnMode::kStrongest));
   std::size_t k = 0;
   std::uint32_t offset_us = 0;
   std::uint64_t scans = 0;

@@ -52,8 +52,8 @@ int run_decode(const lidar::CaptureOptions& opts, std::optional<std::size_t> sca
           continue;
         }
         const auto& p = s.xyz_m()[i];
-        rows.push_back({static_cast<std::uint32_t>(index), r, c, p.x(), p.y(), p.z(), s.range_m()[i],
-                        s.intensity()[i], s.t_offset_ns()[i]});
+        rows.push_back({static_cast<std::uint32_t>(index), r, c, p.x(), p.y(), p.z(), s.range_m()[i], s.intensity()[i],
+                        s.t_offset_ns()[i]});
       }
     }
   };
@@ -102,7 +102,8 @@ int run_decode(const lidar::CaptureOptions& opts, std::optional<std::size_t> sca
 int run_stats(const lidar::CaptureOptions& opts) {
   lidar::CaptureSummary s;
   std::string error;
-  if (!lidar::run_capture(opts, [](std::size_t, const hal::LidarScan&) {}, s, error)) {
+  if (!lidar::run_capture(
+          opts, [](std::size_t, const hal::LidarScan&) {}, s, error)) {
     return fail(error);
   }
   json drops = json::object();

@@ -243,7 +243,8 @@ bool run_ouster(const CaptureOptions& opts, const std::vector<std::uint8_t>& byt
     while (peek.next(p, ignored) == 1) {
       if (p.port == info.udp_port_lidar) {
         for (o::Profile prof : {o::Profile::kLegacy, o::Profile::kRng19Rfl8Sig16Nir16}) {
-          if (p.payload.size() == o::packet_format(prof, info.pixels_per_column, info.columns_per_packet).packet_bytes) {
+          if (p.payload.size() ==
+              o::packet_format(prof, info.pixels_per_column, info.columns_per_packet).packet_bytes) {
             info.profile = prof;
             summary.profile_source = "packet size";
           }
@@ -312,10 +313,9 @@ bool run_ouster(const CaptureOptions& opts, const std::vector<std::uint8_t>& byt
   }
   if (summary.counters.packets_decoded == 0) {
     error = opts.metadata + ": metadata does not match the packets: it describes " + summary.profile + " with " +
-            std::to_string(info.pixels_per_column) + " channels (" +
-            std::to_string(assembler.format().packet_bytes) + "-byte packets) but " + opts.input + " has " +
-            sizes_text(summary.lidar_sizes) + " on port " + std::to_string(info.udp_port_lidar) + " (" +
-            drops_text(summary.counters) + ")";
+            std::to_string(info.pixels_per_column) + " channels (" + std::to_string(assembler.format().packet_bytes) +
+            "-byte packets) but " + opts.input + " has " + sizes_text(summary.lidar_sizes) + " on port " +
+            std::to_string(info.udp_port_lidar) + " (" + drops_text(summary.counters) + ")";
     return false;
   }
   return true;

@@ -15,7 +15,7 @@
 namespace saflip::tool::lidar {
 
 struct CaptureOptions {
-  std::string model;     // vlp16, vlp16-hires, puck-lite, ouster
+  std::string model;  // vlp16, vlp16-hires, puck-lite, ouster
   std::string input;
   std::string metadata;  // Ouster only
   std::string format;    // pcap, raw, or empty = from the extension
@@ -24,9 +24,9 @@ struct CaptureOptions {
 struct CaptureSummary {
   std::string model;
   std::string format;
-  std::uint64_t datagrams = 0;        // UDP datagrams (pcap) or records (raw)
-  std::uint64_t lidar_packets = 0;    // on the data port
-  std::uint64_t aux_packets = 0;      // Velodyne position / Ouster IMU packets decoded
+  std::uint64_t datagrams = 0;      // UDP datagrams (pcap) or records (raw)
+  std::uint64_t lidar_packets = 0;  // on the data port
+  std::uint64_t aux_packets = 0;    // Velodyne position / Ouster IMU packets decoded
   std::uint64_t aux_rejected = 0;
   std::uint64_t other_ports = 0;
   std::map<std::size_t, std::uint64_t> lidar_sizes;  // payload size -> count, for messages
@@ -36,8 +36,8 @@ struct CaptureSummary {
   std::map<std::string, std::uint64_t> reader_drops;  // pcap-level counters by name
   double rpm = 0.0;
   std::string return_mode;
-  std::string product_id;   // Velodyne byte 1205 of the first decoded packet
-  std::string profile;      // Ouster
+  std::string product_id;      // Velodyne byte 1205 of the first decoded packet
+  std::string profile;         // Ouster
   std::string profile_source;  // "metadata" or "packet size"
 };
 

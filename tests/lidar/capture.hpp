@@ -15,7 +15,9 @@
 
 namespace saflip::test {
 
-inline std::string lidar_data(const std::string& rel) { return std::string(SAFLIP_SHARED_DATA) + "/lidar/" + rel; }
+inline std::string lidar_data(const std::string& rel) {
+  return std::string(SAFLIP_SHARED_DATA) + "/lidar/" + rel;
+}
 
 inline std::vector<std::uint8_t> load(const std::string& path) {
   std::vector<std::uint8_t> bytes;

@@ -35,8 +35,12 @@ Result saflip(const std::string& args) {
   return r;
 }
 
-std::string data(const std::string& rel) { return std::string(SAFLIP_SHARED_DATA) + "/lidar/" + rel; }
-std::string tmp(const std::string& name) { return ::testing::TempDir() + "saflip_lidar_cli_" + name; }
+std::string data(const std::string& rel) {
+  return std::string(SAFLIP_SHARED_DATA) + "/lidar/" + rel;
+}
+std::string tmp(const std::string& name) {
+  return ::testing::TempDir() + "saflip_lidar_cli_" + name;
+}
 
 nlohmann::json stats(const std::string& args) {
   const Result r = saflip("lidar stats " + args);
@@ -68,8 +72,8 @@ TEST(LidarCli, GivenOusterCaptures_WhenStats_ThenOneCompleteScanAt600RpmWithTheP
   EXPECT_EQ(j32["profile"], "LEGACY");
   EXPECT_EQ(j32["points_per_scan"][0], 32 * 1024 - 5458);
   EXPECT_NEAR(j32["rpm"].get<double>(), 600.0, 1.0);
-  const auto j128 = stats("--model ouster --metadata " + data("ouster/OS-2-128-U1_v2.3.0_1024x10.json") +
-                          " --input " + data("ouster/OS-2-128-U1_v2.3.0_1024x10.pcap"));
+  const auto j128 = stats("--model ouster --metadata " + data("ouster/OS-2-128-U1_v2.3.0_1024x10.json") + " --input " +
+                          data("ouster/OS-2-128-U1_v2.3.0_1024x10.pcap"));
   EXPECT_EQ(j128["profile"], "RNG19_RFL8_SIG16_NIR16");
   EXPECT_EQ(j128["packets"]["imu"], 10);
   EXPECT_EQ(j128["scans"]["complete"], 1);
@@ -161,7 +165,8 @@ TEST(LidarCli, GivenBadInputs_WhenRun_ThenExitCode2AndTheMessageNamesTheProblem)
        "--scan 5"},
       {"lidar decode --model vlp16 --input " + data("velodyne/einride-vlp16-packet.bin") + " --output " + tmp("x.las"),
        "--output"},
-      {"lidar stats --model vlp16 --input " + data("ouster/OS-1-32-G_v2.1.1_1024x10.pcap"), "no packets on UDP port 2368"},
+      {"lidar stats --model vlp16 --input " + data("ouster/OS-1-32-G_v2.1.1_1024x10.pcap"),
+       "no packets on UDP port 2368"},
   };
   for (const Case& c : cases) {
     const Result r = saflip(c.args);

@@ -57,9 +57,9 @@ Frame make_frame(const o::SensorInfo& info, std::uint16_t frame_id, std::uint32_
       cols[c].valid = std::find(invalid_columns.begin(), invalid_columns.end(), first + c) == invalid_columns.end();
     }
     std::vector<std::uint8_t> pkt(bytes);
-    EXPECT_TRUE(o::encode_packet(info, order, frame_id, cols,
-                                 std::span<const float>(f.ranges_m).subspan(static_cast<std::size_t>(first) * n, 16 * n),
-                                 refl, pkt));
+    EXPECT_TRUE(o::encode_packet(
+        info, order, frame_id, cols,
+        std::span<const float>(f.ranges_m).subspan(static_cast<std::size_t>(first) * n, 16 * n), refl, pkt));
     f.packets.push_back(std::move(pkt));
   }
   return f;
@@ -88,7 +88,8 @@ TEST_P(OusterRoundTrip, GivenAFrame_WhenEncodedAndAssembled_ThenOneCompleteScanW
   const auto [profile, n] = GetParam();
   const o::SensorInfo info = make_info(profile, n);
   const Frame f = make_frame(info, 42);
-  EXPECT_EQ(f.packets[0].size(), profile == o::Profile::kLegacy ? 16U * (16U + 12U * n + 4U) : 64U + 16U * (12U + 12U * n));
+  EXPECT_EQ(f.packets[0].size(),
+            profile == o::Profile::kLegacy ? 16U * (16U + 12U * n + 4U) : 64U + 16U * (12U + 12U * n));
   o::ScanAssembler a;
   const char* what = nullptr;
   ASSERT_TRUE(a.init(info, what)) << what;
@@ -114,8 +115,10 @@ TEST_P(OusterRoundTrip, GivenAFrame_WhenEncodedAndAssembled_ThenOneCompleteScanW
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, OusterRoundTrip,
-                         ::testing::Values(std::make_tuple(o::Profile::kLegacy, 16U), std::make_tuple(o::Profile::kLegacy, 32U),
-                                           std::make_tuple(o::Profile::kLegacy, 64U), std::make_tuple(o::Profile::kLegacy, 128U),
+                         ::testing::Values(std::make_tuple(o::Profile::kLegacy, 16U),
+                                           std::make_tuple(o::Profile::kLegacy, 32U),
+                                           std::make_tuple(o::Profile::kLegacy, 64U),
+                                           std::make_tuple(o::Profile::kLegacy, 128U),
                                            std::make_tuple(o::Profile::kRng19Rfl8Sig16Nir16, 64U),
                                            std::make_tuple(o::Profile::kRng19Rfl8Sig16Nir16, 128U)));
 
@@ -232,8 +235,9 @@ TEST(OusterCodec, GivenBadMetadata_WhenParsed_ThenTheErrorNamesTheKey) {
   EXPECT_NE(err.find("m.json"), std::string::npos);
   EXPECT_FALSE(o::parse_sensor_info(R"({"beam_azimuth_angles": [0], "lidar_mode": "1024x10"})", "m.json", info, err));
   EXPECT_NE(err.find("beam_altitude_angles"), std::string::npos) << err;
-  EXPECT_FALSE(o::parse_sensor_info(
-      R"({"beam_altitude_angles": [1,2], "beam_azimuth_angles": [0,0], "lidar_mode": "1024x10"})", "m.json", info, err));
+  EXPECT_FALSE(
+      o::parse_sensor_info(R"({"beam_altitude_angles": [1,2], "beam_azimuth_angles": [0,0], "lidar_mode": "1024x10"})",
+                           "m.json", info, err));
   EXPECT_NE(err.find("pixels_per_column"), std::string::npos) << err;
   std::string ok16 = R"({"beam_altitude_angles": [)";
   for (int i = 0; i < 16; ++i) {

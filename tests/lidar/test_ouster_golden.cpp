@@ -25,7 +25,7 @@ o::SensorInfo metadata(const std::string& rel, o::MetadataNotes* notes = nullptr
 }
 
 struct OusterRun {
-  std::vector<std::uint16_t> frame_ids;      // per lidar packet
+  std::vector<std::uint16_t> frame_ids;        // per lidar packet
   std::vector<std::uint16_t> measurement_ids;  // per column
   std::vector<std::uint32_t> encoder_counts;
   std::vector<o::ImuPacket> imu;
@@ -200,7 +200,7 @@ TEST(OusterGolden, GivenDuplicateIdPcap_WhenRead_ThenOneDatagramReassembledFromT
   ASSERT_EQ(got.size(), 1U);
   EXPECT_EQ(got[0].size(), 8448U);  // UDP length 8456 - 8
   EXPECT_EQ(counters.fragments, 7U);
-  EXPECT_EQ(counters.fragment_timeouts, 1U);  // the first copy is 88 s older
+  EXPECT_EQ(counters.fragment_timeouts, 1U);    // the first copy is 88 s older
   EXPECT_EQ(counters.udp_checksum_errors, 0U);  // the reassembled datagram's checksum verifies
   EXPECT_EQ(counters.reassembled, 1U);
 }

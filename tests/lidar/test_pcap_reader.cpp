@@ -75,8 +75,8 @@ Bytes udp(std::uint16_t sport, std::uint16_t dport, const Bytes& payload, bool w
   put16(u, 0, true);
   u.insert(u.end(), payload.begin(), payload.end());
   if (with_checksum) {
-    const std::uint32_t pseudo = (kSrc >> 16) + (kSrc & 0xFFFF) + (kDst >> 16) + (kDst & 0xFFFF) + 17 +
-                                 static_cast<std::uint32_t>(u.size());
+    const std::uint32_t pseudo =
+        (kSrc >> 16) + (kSrc & 0xFFFF) + (kDst >> 16) + (kDst & 0xFFFF) + 17 + static_cast<std::uint32_t>(u.size());
     std::uint16_t c = inet_checksum(u.data(), u.size(), pseudo);
     set_be16(u, 6, c == 0 ? 0xFFFF : c);
   }

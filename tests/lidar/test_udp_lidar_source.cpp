@@ -38,7 +38,8 @@ std::vector<std::array<std::uint8_t, v::kPacketBytes>> vlp16_stream(std::size_t 
       x = range(rng);
     }
     ranges.insert(ranges.end(), r.begin(), r.end());
-    v::encode_ranges(cfg, static_cast<std::uint32_t>(std::lround(static_cast<double>(k) * v::packet_period_us(cfg.mode))),
+    v::encode_ranges(cfg,
+                     static_cast<std::uint32_t>(std::lround(static_cast<double>(k) * v::packet_period_us(cfg.mode))),
                      35000.0 + static_cast<double>(k) * v::azimuth_step_per_packet_cdeg(cfg), r, in, {}, {}, out[k]);
   }
   return out;

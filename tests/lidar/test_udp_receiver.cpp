@@ -29,7 +29,8 @@ net::UdpConfig loopback() {
 
 // Receives until `want` datagrams arrived; loopback delivery is synchronous, so a few polls
 // suffice (bounded by count, not by time).
-std::vector<std::vector<std::uint8_t>> drain(net::UdpReceiver& rx, std::size_t want, std::vector<std::int64_t>* t = nullptr) {
+std::vector<std::vector<std::uint8_t>> drain(net::UdpReceiver& rx, std::size_t want,
+                                             std::vector<std::int64_t>* t = nullptr) {
   std::vector<std::vector<std::uint8_t>> out;
   for (int polls = 0; polls < 1000 && out.size() < want; ++polls) {
     const int n = rx.receive();

@@ -21,8 +21,8 @@ namespace {
 
 struct Stream {
   std::vector<Bytes> packets;
-  std::vector<float> first;    // ranges per packet, column-major ring order (last return in dual)
-  std::vector<float> second;   // dual: strongest return
+  std::vector<float> first;   // ranges per packet, column-major ring order (last return in dual)
+  std::vector<float> second;  // dual: strongest return
   std::vector<std::uint32_t> timestamps_us;
 };
 
@@ -42,7 +42,8 @@ Stream make_stream(const v::EncoderConfig& cfg, std::size_t count, double az0_cd
       in1[i] = static_cast<std::uint8_t>(refl(rng));
       in2[i] = static_cast<std::uint8_t>(refl(rng));
     }
-    const auto ts = static_cast<std::uint32_t>(std::lround(1'000'000.0 + static_cast<double>(k) * v::packet_period_us(cfg.mode)));
+    const auto ts =
+        static_cast<std::uint32_t>(std::lround(1'000'000.0 + static_cast<double>(k) * v::packet_period_us(cfg.mode)));
     Bytes b{};
     EXPECT_TRUE(v::encode_ranges(cfg, ts, az0_cdeg + static_cast<double>(k) * v::azimuth_step_per_packet_cdeg(cfg), r1,
                                  in1, r2, in2, b));
@@ -151,9 +152,9 @@ TEST(VelodyneCodec, GivenDecodedPoints_WhenAzimuthRecovered_ThenItMatchesFiringT
     }
   }
   // Time offsets: ring order inside a column follows the firing order of the lasers.
-  EXPECT_EQ(scan.t_offset_ns()[scan.index(0, 0)], 0U);                    // laser 0 fires first
-  EXPECT_EQ(scan.t_offset_ns()[scan.index(8, 0)], v::kLaserSpacingNs);    // laser 1 = ring 8
-  EXPECT_EQ(scan.t_offset_ns()[scan.index(0, 1)], v::kFiringSpacingNs);   // second firing sequence
+  EXPECT_EQ(scan.t_offset_ns()[scan.index(0, 0)], 0U);                   // laser 0 fires first
+  EXPECT_EQ(scan.t_offset_ns()[scan.index(8, 0)], v::kLaserSpacingNs);   // laser 1 = ring 8
+  EXPECT_EQ(scan.t_offset_ns()[scan.index(0, 1)], v::kFiringSpacingNs);  // second firing sequence
 }
 
 TEST(VelodyneCodec, GivenDualModePackets_WhenPickingEachReturn_ThenTheChosenReturnRoundTrips) {
@@ -166,7 +167,7 @@ TEST(VelodyneCodec, GivenDualModePackets_WhenPickingEachReturn_ThenTheChosenRetu
     ASSERT_TRUE(a.init(sc));
     const Collected c = assemble(a, s.packets, v::Model::kVlp16);
     ASSERT_EQ(c.scans.size(), 1U);
-    EXPECT_EQ(c.scans[0].columns(), 96U);  // 12 columns per dual packet
+    EXPECT_EQ(c.scans[0].columns(), 96U);      // 12 columns per dual packet
     EXPECT_EQ(a.counters().lost_packets, 0U);  // 663.552 us steps are not gaps in dual mode
     expect_ranges(c.scans[0], pick == v::DualPick::kLast ? s.first : s.second, 0, 96);
     EXPECT_NEAR(a.rpm(), 600.0, 6.0);

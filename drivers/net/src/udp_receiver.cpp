@@ -14,7 +14,9 @@ namespace {
 // Room for SCM_TIMESTAMPNS (timespec) and SO_RXQ_OVFL (u32), with alignment.
 constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64;
 
-std::string sys_error(const std::string& what) { return what + ": " + std::strerror(errno); }
+std::string sys_error(const std::string& what) {
+  return what + ": " + std::strerror(errno);
+}
 
 std::int64_t now_ns(clockid_t clock) {
   timespec ts{};
@@ -33,7 +35,9 @@ bool parse_ipv4(const std::string& text, std::uint32_t& out_network_order) {
   return true;
 }
 
-UdpReceiver::~UdpReceiver() { close(); }
+UdpReceiver::~UdpReceiver() {
+  close();
+}
 
 void UdpReceiver::close() {
   if (fd_ >= 0) {
@@ -206,7 +210,9 @@ int UdpReceiver::receive() {
   return accepted;
 }
 
-UdpSender::~UdpSender() { close(); }
+UdpSender::~UdpSender() {
+  close();
+}
 
 void UdpSender::close() {
   if (fd_ >= 0) {

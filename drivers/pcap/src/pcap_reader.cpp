@@ -10,7 +10,9 @@ constexpr std::size_t kRecordHeader = 16;
 constexpr std::uint32_t kMaxRecord = 256 * 1024;
 constexpr std::size_t kMaxDatagram = 65536;
 
-std::uint16_t be16(const std::uint8_t* p) { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
+std::uint16_t be16(const std::uint8_t* p) {
+  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
+}
 std::uint32_t be32(const std::uint8_t* p) {
   return (static_cast<std::uint32_t>(p[0]) << 24) | (static_cast<std::uint32_t>(p[1]) << 16) |
          (static_cast<std::uint32_t>(p[2]) << 8) | p[3];
@@ -38,19 +40,25 @@ std::uint16_t fold(std::uint32_t acc) {
 
 const char* to_string(PcapError e) {
   switch (e) {
-    case PcapError::kNone: return "no error";
-    case PcapError::kBadMagic: return "not a classic pcap file (bad magic number)";
-    case PcapError::kTruncatedHeader: return "truncated pcap global header";
-    case PcapError::kUnsupportedLinkType: return "unsupported link type (expected Ethernet, raw IPv4 or Linux cooked)";
-    case PcapError::kTruncatedRecord: return "truncated pcap record";
-    case PcapError::kRecordTooLarge: return "pcap record larger than 256 KiB";
+    case PcapError::kNone:
+      return "no error";
+    case PcapError::kBadMagic:
+      return "not a classic pcap file (bad magic number)";
+    case PcapError::kTruncatedHeader:
+      return "truncated pcap global header";
+    case PcapError::kUnsupportedLinkType:
+      return "unsupported link type (expected Ethernet, raw IPv4 or Linux cooked)";
+    case PcapError::kTruncatedRecord:
+      return "truncated pcap record";
+    case PcapError::kRecordTooLarge:
+      return "pcap record larger than 256 KiB";
   }
   return "unknown error";
 }
 
 std::uint16_t udp_checksum_residue(std::uint32_t src, std::uint32_t dst, std::span<const std::uint8_t> udp) {
-  std::uint32_t acc = (src >> 16) + (src & 0xFFFFU) + (dst >> 16) + (dst & 0xFFFFU) + 17U +
-                      static_cast<std::uint32_t>(udp.size());
+  std::uint32_t acc =
+      (src >> 16) + (src & 0xFFFFU) + (dst >> 16) + (dst & 0xFFFFU) + 17U + static_cast<std::uint32_t>(udp.size());
   return fold(sum16(udp, acc));
 }
 
@@ -181,7 +189,8 @@ bool PcapReader::open(std::span<const std::uint8_t> file) {
     return false;
   }
   const std::uint32_t magic_le = static_cast<std::uint32_t>(file[0]) | (static_cast<std::uint32_t>(file[1]) << 8) |
-                                 (static_cast<std::uint32_t>(file[2]) << 16) | (static_cast<std::uint32_t>(file[3]) << 24);
+                                 (static_cast<std::uint32_t>(file[2]) << 16) |
+                                 (static_cast<std::uint32_t>(file[3]) << 24);
   // swapped_ = the file is big-endian.
   if (magic_le == 0xA1B2C3D4U || magic_le == 0xA1B23C4DU) {
     swapped_ = false;
@@ -230,8 +239,8 @@ ReadResult PcapReader::next(Datagram& out) {
     const std::span<const std::uint8_t> frame = file_.subspan(pos_ + kRecordHeader, incl);
     pos_ += kRecordHeader + incl;
     ++counters_.records;
-    const std::int64_t t_ns = static_cast<std::int64_t>(sec) * 1'000'000'000LL +
-                              static_cast<std::int64_t>(frac) * (nanosecond_ ? 1 : 1000);
+    const std::int64_t t_ns =
+        static_cast<std::int64_t>(sec) * 1'000'000'000LL + static_cast<std::int64_t>(frac) * (nanosecond_ ? 1 : 1000);
     if (parse_frame(frame, orig > incl, t_ns, out)) {
       ++counters_.datagrams;
       return ReadResult::kDatagram;

@@ -18,14 +18,18 @@ using lidar::le64;
 constexpr std::uint32_t kLegacyRangeMask = 0xFFFFFU;  // 20 bits
 constexpr std::uint32_t kRng19RangeMask = 0x7FFFFU;   // 19 bits
 
-bool is_pow_channels(std::uint32_t n) { return n == 16 || n == 32 || n == 64 || n == 128; }
+bool is_pow_channels(std::uint32_t n) {
+  return n == 16 || n == 32 || n == 64 || n == 128;
+}
 
 }  // namespace
 
 const char* to_string(Profile p) {
   switch (p) {
-    case Profile::kLegacy: return "LEGACY";
-    case Profile::kRng19Rfl8Sig16Nir16: return "RNG19_RFL8_SIG16_NIR16";
+    case Profile::kLegacy:
+      return "LEGACY";
+    case Profile::kRng19Rfl8Sig16Nir16:
+      return "RNG19_RFL8_SIG16_NIR16";
   }
   return "unknown";
 }
@@ -149,8 +153,12 @@ PixelFields PacketView::pixel(std::uint32_t c, std::uint32_t beam) const {
 std::uint16_t PacketView::frame_id() const {
   return fmt_.profile == Profile::kLegacy ? le16(p_ + 10) : le16(p_ + 2);
 }
-std::uint32_t PacketView::init_id() const { return fmt_.profile == Profile::kLegacy ? 0 : le24(p_ + 4); }
-std::uint64_t PacketView::serial() const { return fmt_.profile == Profile::kLegacy ? 0 : le40(p_ + 7); }
+std::uint32_t PacketView::init_id() const {
+  return fmt_.profile == Profile::kLegacy ? 0 : le24(p_ + 4);
+}
+std::uint64_t PacketView::serial() const {
+  return fmt_.profile == Profile::kLegacy ? 0 : le40(p_ + 7);
+}
 
 BeamOrder beam_order(const SensorInfo& info) {
   BeamOrder o;

@@ -54,8 +54,8 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
   const double n_mm = info.lidar_origin_to_beam_origin_mm;
   for (std::uint32_t c = 0; c < w; ++c) {
     const double th = 2.0 * std::numbers::pi * (1.0 - static_cast<double>(c) / w);
-    const Eigen::Vector3d o = rot_m * Eigen::Vector3d(n_mm * std::cos(th), n_mm * std::sin(th), 0) +
-                              trans_mm_.cast<double>() * 1e-3;
+    const Eigen::Vector3d o =
+        rot_m * Eigen::Vector3d(n_mm * std::cos(th), n_mm * std::sin(th), 0) + trans_mm_.cast<double>() * 1e-3;
     offset_m_[c] = o.cast<float>();
   }
   received_.assign(w, 0);

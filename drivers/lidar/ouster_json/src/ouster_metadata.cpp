@@ -148,8 +148,8 @@ bool parse_json(const json& root, Ctx& ctx, SensorInfo& info, MetadataNotes& not
   }
   info.columns_per_frame = width;
   if (pixels != info.pixels_per_column) {
-    return ctx.fail("data_format.pixels_per_column", "the number of beam_altitude_angles (" +
-                                                         std::to_string(info.pixels_per_column) + ")");
+    return ctx.fail("data_format.pixels_per_column",
+                    "the number of beam_altitude_angles (" + std::to_string(info.pixels_per_column) + ")");
   }
   info.column_window_first = 0;
   info.column_window_last = width - 1;
@@ -173,8 +173,9 @@ bool parse_json(const json& root, Ctx& ctx, SensorInfo& info, MetadataNotes& not
       info.pixel_shift_by_row.push_back(e.get<int>());
     }
   }
-  const json* prof = fmt != nullptr && fmt->contains("udp_profile_lidar") ? &(*fmt)["udp_profile_lidar"]
-                                                                          : find(root, {"config_params"}, "udp_profile_lidar");
+  const json* prof = fmt != nullptr && fmt->contains("udp_profile_lidar")
+                         ? &(*fmt)["udp_profile_lidar"]
+                         : find(root, {"config_params"}, "udp_profile_lidar");
   if (prof != nullptr) {
     const std::string p = prof->is_string() ? prof->get<std::string>() : "";
     if (p == "LEGACY") {

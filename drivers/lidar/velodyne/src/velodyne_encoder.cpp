@@ -50,7 +50,8 @@ bool encode_ranges(const EncoderConfig& cfg, std::uint32_t timestamp_us, double 
   const std::size_t step = dual ? 2 : 1;
   for (std::size_t b = 0; b < kBlocks; b += step) {
     const std::size_t firing_block = b / step;
-    const std::uint16_t az = wrap_cdeg(azimuth0_cdeg + cdeg_per_ns * static_cast<double>(firing_block * kBlockDurationNs));
+    const std::uint16_t az =
+        wrap_cdeg(azimuth0_cdeg + cdeg_per_ns * static_cast<double>(firing_block * kBlockDurationNs));
     for (std::size_t k = 0; k < step; ++k) {
       Block& blk = pkt.blocks[b + k];
       blk.azimuth_cdeg = az;

@@ -13,16 +13,13 @@ using lidar::put_le16;
 using lidar::put_le32;
 
 // Vertical angles by laser id (../shared/notes/lidar-formats.md, "Vertical angles").
-constexpr ModelInfo kVlp16{"vlp16",
-                           {-15, 1, -13, 3, -11, 5, -9, 7, -7, 9, -5, 11, -3, 13, -1, 15},
-                           {0x22, 0x21}};
+constexpr ModelInfo kVlp16{"vlp16", {-15, 1, -13, 3, -11, 5, -9, 7, -7, 9, -5, 11, -3, 13, -1, 15}, {0x22, 0x21}};
 // The Puck LITE is a lighter VLP-16: same lasers, same product id.
-constexpr ModelInfo kPuckLite{"puck-lite",
-                              {-15, 1, -13, 3, -11, 5, -9, 7, -7, 9, -5, 11, -3, 13, -1, 15},
-                              {0x22, 0x21}};
+constexpr ModelInfo kPuckLite{
+    "puck-lite", {-15, 1, -13, 3, -11, 5, -9, 7, -7, 9, -5, 11, -3, 13, -1, 15}, {0x22, 0x21}};
 constexpr ModelInfo kHiRes{"vlp16-hires",
-                           {-10.0F, 0.667F, -8.667F, 2.0F, -7.333F, 3.333F, -6.0F, 4.667F, -4.667F, 6.0F,
-                            -3.333F, 7.333F, -2.0F, 8.667F, -0.667F, 10.0F},
+                           {-10.0F, 0.667F, -8.667F, 2.0F, -7.333F, 3.333F, -6.0F, 4.667F, -4.667F, 6.0F, -3.333F,
+                            7.333F, -2.0F, 8.667F, -0.667F, 10.0F},
                            {0x24, 0x24}};
 
 struct RingTables {
@@ -54,9 +51,12 @@ static_assert(kVlp16Rings.ring_of_laser[0] == 0 && kVlp16Rings.ring_of_laser[1] 
 
 const ModelInfo& model_info(Model m) {
   switch (m) {
-    case Model::kVlp16: return kVlp16;
-    case Model::kPuckLite: return kPuckLite;
-    case Model::kVlp16HiRes: return kHiRes;
+    case Model::kVlp16:
+      return kVlp16;
+    case Model::kPuckLite:
+      return kPuckLite;
+    case Model::kVlp16HiRes:
+      return kHiRes;
   }
   return kVlp16;
 }
@@ -73,9 +73,12 @@ bool parse_model(std::string_view name, Model& out) {
 
 std::string_view to_string(ReturnMode m) {
   switch (m) {
-    case ReturnMode::kStrongest: return "strongest";
-    case ReturnMode::kLast: return "last";
-    case ReturnMode::kDual: return "dual";
+    case ReturnMode::kStrongest:
+      return "strongest";
+    case ReturnMode::kLast:
+      return "last";
+    case ReturnMode::kDual:
+      return "dual";
   }
   return "unknown";
 }

@@ -53,7 +53,8 @@ void ScanAssembler::reset() {
 }
 
 std::uint32_t ScanAssembler::offset_in_scan_ns(std::uint32_t packet_us, std::uint32_t in_packet_ns) const {
-  const std::uint64_t dt_us = (static_cast<std::uint64_t>(packet_us) + kMicrosPerHour - scan_start_us_) % kMicrosPerHour;
+  const std::uint64_t dt_us =
+      (static_cast<std::uint64_t>(packet_us) + kMicrosPerHour - scan_start_us_) % kMicrosPerHour;
   const std::uint64_t t = dt_us * 1000U + in_packet_ns;
   if (t < scan_start_offset_ns_) {
     return 0;
@@ -140,7 +141,8 @@ bool ScanAssembler::add(const Packet& pkt, std::int64_t t_recv_ns) {
 
   // Packet-wide rotation rate in azimuth units per ns.
   const std::size_t last_block = dual ? kBlocks - 2 : kBlocks - 1;
-  const std::uint32_t span_blocks = dual ? static_cast<std::uint32_t>(last_block / 2) : static_cast<std::uint32_t>(last_block);
+  const std::uint32_t span_blocks =
+      dual ? static_cast<std::uint32_t>(last_block / 2) : static_cast<std::uint32_t>(last_block);
   const std::int32_t az_span =
       (pkt.blocks[last_block].azimuth_cdeg + kAzimuthUnitsPerRev - pkt.blocks[0].azimuth_cdeg) % kAzimuthUnitsPerRev;
   const double rate = static_cast<double>(az_span) / (static_cast<double>(span_blocks) * kBlockDurationNs);

@@ -31,28 +31,37 @@ namespace saflip::hal {
 
 /// Why a packet, column or datagram was dropped. Every driver counts by these reasons.
 enum class LidarDrop : std::uint8_t {
-  kWrongSize = 0,     // payload length is not the configured model's packet size
-  kBadMarker,         // Velodyne block flag is not 0xEEFF; Ouster packet_type is not 1
-  kWrongModel,        // product id / channel count / profile does not fit the configured model
-  kBadReturnMode,     // Velodyne return-mode byte not 0x37/0x38/0x39, or not the configured mode
-  kBadField,          // a field out of range (azimuth > 36000, measurement id >= columns, ...)
-  kOutOfOrder,        // packet belongs to a scan already emitted
-  kColumnOverflow,    // more columns than the preallocated capacity (sensor slowed or stalled)
-  kInvalidColumn,     // Ouster column status says not valid (counted per column)
+  kWrongSize = 0,   // payload length is not the configured model's packet size
+  kBadMarker,       // Velodyne block flag is not 0xEEFF; Ouster packet_type is not 1
+  kWrongModel,      // product id / channel count / profile does not fit the configured model
+  kBadReturnMode,   // Velodyne return-mode byte not 0x37/0x38/0x39, or not the configured mode
+  kBadField,        // a field out of range (azimuth > 36000, measurement id >= columns, ...)
+  kOutOfOrder,      // packet belongs to a scan already emitted
+  kColumnOverflow,  // more columns than the preallocated capacity (sensor slowed or stalled)
+  kInvalidColumn,   // Ouster column status says not valid (counted per column)
   kCount
 };
 
 inline constexpr const char* to_string(LidarDrop d) {
   switch (d) {
-    case LidarDrop::kWrongSize: return "wrong_size";
-    case LidarDrop::kBadMarker: return "bad_marker";
-    case LidarDrop::kWrongModel: return "wrong_model";
-    case LidarDrop::kBadReturnMode: return "bad_return_mode";
-    case LidarDrop::kBadField: return "bad_field";
-    case LidarDrop::kOutOfOrder: return "out_of_order";
-    case LidarDrop::kColumnOverflow: return "column_overflow";
-    case LidarDrop::kInvalidColumn: return "invalid_column";
-    case LidarDrop::kCount: break;
+    case LidarDrop::kWrongSize:
+      return "wrong_size";
+    case LidarDrop::kBadMarker:
+      return "bad_marker";
+    case LidarDrop::kWrongModel:
+      return "wrong_model";
+    case LidarDrop::kBadReturnMode:
+      return "bad_return_mode";
+    case LidarDrop::kBadField:
+      return "bad_field";
+    case LidarDrop::kOutOfOrder:
+      return "out_of_order";
+    case LidarDrop::kColumnOverflow:
+      return "column_overflow";
+    case LidarDrop::kInvalidColumn:
+      return "invalid_column";
+    case LidarDrop::kCount:
+      break;
   }
   return "unknown";
 }
@@ -65,8 +74,8 @@ struct LidarCounters {
   std::uint64_t packets_decoded = 0;   // packets accepted into a scan
   std::uint64_t scans_complete = 0;
   std::uint64_t scans_partial = 0;
-  std::uint64_t lost_packets = 0;      // inferred from gaps (timestamps / measurement ids)
-  std::uint64_t lost_columns = 0;      // columns left invalid because their packet never came
+  std::uint64_t lost_packets = 0;  // inferred from gaps (timestamps / measurement ids)
+  std::uint64_t lost_columns = 0;  // columns left invalid because their packet never came
   std::array<std::uint64_t, kLidarDropCount> drops{};
 
   void count(LidarDrop d, std::uint64_t n = 1) { drops[static_cast<std::size_t>(d)] += n; }
@@ -75,14 +84,14 @@ struct LidarCounters {
 
 /// Per-scan metadata.
 struct LidarScanMeta {
-  std::uint64_t sequence = 0;        // emitted scans since start-up, from 0
-  std::int64_t sensor_time_ns = 0;   // sensor clock of the first column (Velodyne: ns past the hour)
-  std::int64_t t_ns = 0;             // kernel receive time of the first packet (CLOCK_MONOTONIC)
-  bool complete = false;             // start and end of the revolution seen, nothing lost
+  std::uint64_t sequence = 0;       // emitted scans since start-up, from 0
+  std::int64_t sensor_time_ns = 0;  // sensor clock of the first column (Velodyne: ns past the hour)
+  std::int64_t t_ns = 0;            // kernel receive time of the first packet (CLOCK_MONOTONIC)
+  bool complete = false;            // start and end of the revolution seen, nothing lost
   std::uint32_t packets_used = 0;
   std::uint32_t lost_packets = 0;
   std::uint32_t lost_columns = 0;
-  std::uint32_t frame_id = 0;        // Ouster frame id; Velodyne: low 32 bits of sequence
+  std::uint32_t frame_id = 0;  // Ouster frame id; Velodyne: low 32 bits of sequence
 };
 
 class LidarScan {
@@ -245,9 +254,9 @@ class LidarScan {
 
 /// What a LiDAR source reports from one poll.
 enum class LidarPoll : std::uint8_t {
-  kNothing,    // no new scan (maybe packets were consumed)
-  kScan,       // `out` now holds a new scan (complete or partial: see out.meta.complete)
-  kError,      // the source failed (socket error); counters say more
+  kNothing,  // no new scan (maybe packets were consumed)
+  kScan,     // `out` now holds a new scan (complete or partial: see out.meta.complete)
+  kError,    // the source failed (socket error); counters say more
 };
 
 /// A LiDAR delivering organised scans: a real sensor over UDP, a capture or the simulator.

@@ -20,26 +20,26 @@ namespace saflip::drivers::net {
 
 struct UdpConfig {
   std::string bind_address = "0.0.0.0";  // dotted IPv4
-  std::uint16_t port = 0;                 // 0: the kernel picks one (see local_port())
-  std::string source_address;             // empty: any sender; else only datagrams from it
-  std::string multicast_group;            // empty: none; else joined on multicast_interface
+  std::uint16_t port = 0;                // 0: the kernel picks one (see local_port())
+  std::string source_address;            // empty: any sender; else only datagrams from it
+  std::string multicast_group;           // empty: none; else joined on multicast_interface
   std::string multicast_interface = "0.0.0.0";
   int receive_buffer_bytes = 8 * 1024 * 1024;
-  bool force_receive_buffer = true;  // try SO_RCVBUFFORCE (CAP_NET_ADMIN) when rmem_max caps it
-  std::uint32_t batch = 32;                 // datagrams per recvmmsg
+  bool force_receive_buffer = true;          // try SO_RCVBUFFORCE (CAP_NET_ADMIN) when rmem_max caps it
+  std::uint32_t batch = 32;                  // datagrams per recvmmsg
   std::uint32_t max_datagram_bytes = 65536;  // larger datagrams are counted as truncated
 };
 
 struct UdpCounters {
-  std::uint64_t datagrams = 0;       // accepted
+  std::uint64_t datagrams = 0;  // accepted
   std::uint64_t bytes = 0;
-  std::uint64_t calls = 0;           // recvmmsg calls
-  std::uint64_t wrong_source = 0;    // dropped: sender is not source_address
-  std::uint64_t truncated = 0;       // dropped: longer than max_datagram_bytes
+  std::uint64_t calls = 0;         // recvmmsg calls
+  std::uint64_t wrong_source = 0;  // dropped: sender is not source_address
+  std::uint64_t truncated = 0;     // dropped: longer than max_datagram_bytes
   // Socket overflow reported by the kernel (SO_RXQ_OVFL, cumulative); it arrives with the next
   // datagram queued after the drops.
   std::uint64_t kernel_dropped = 0;
-  std::uint64_t errors = 0;          // recvmmsg failures other than would-block
+  std::uint64_t errors = 0;              // recvmmsg failures other than would-block
   std::uint64_t missing_timestamps = 0;  // no kernel timestamp: receive time used instead
 };
 

@@ -21,7 +21,7 @@
 namespace saflip::drivers::pcap {
 
 struct Datagram {
-  std::int64_t t_ns = 0;  // capture timestamp, ns since the epoch
+  std::int64_t t_ns = 0;                 // capture timestamp, ns since the epoch
   std::uint32_t src_ip = 0, dst_ip = 0;  // host order, a.b.c.d = a << 24 | ...
   std::uint16_t src_port = 0, dst_port = 0;
   std::span<const std::uint8_t> payload;  // valid until the next call of next()
@@ -32,30 +32,30 @@ enum class ReadResult : std::uint8_t { kDatagram, kEnd, kError };
 
 enum class PcapError : std::uint8_t {
   kNone,
-  kBadMagic,            // not a classic pcap file (pcapng is not supported)
-  kTruncatedHeader,     // shorter than the 24-byte global header
-  kUnsupportedLinkType, // not Ethernet (1), raw IPv4 (101, 228) or Linux cooked (113)
-  kTruncatedRecord,     // a record header or its data runs past the end of the file
-  kRecordTooLarge,      // a record longer than 256 KiB (no LiDAR frame is)
+  kBadMagic,             // not a classic pcap file (pcapng is not supported)
+  kTruncatedHeader,      // shorter than the 24-byte global header
+  kUnsupportedLinkType,  // not Ethernet (1), raw IPv4 (101, 228) or Linux cooked (113)
+  kTruncatedRecord,      // a record header or its data runs past the end of the file
+  kRecordTooLarge,       // a record longer than 256 KiB (no LiDAR frame is)
 };
 
 const char* to_string(PcapError e);
 
 struct PcapCounters {
   std::uint64_t records = 0;
-  std::uint64_t datagrams = 0;            // UDP datagrams returned
-  std::uint64_t not_ipv4 = 0;             // ARP, IPv6, ...
+  std::uint64_t datagrams = 0;  // UDP datagrams returned
+  std::uint64_t not_ipv4 = 0;   // ARP, IPv6, ...
   std::uint64_t not_udp = 0;
-  std::uint64_t bad_ip_header = 0;        // version, header length, header checksum
-  std::uint64_t bad_udp_length = 0;       // UDP length below 8 or beyond the bytes present
-  std::uint64_t udp_checksum_errors = 0;  // non-zero checksum that does not verify
-  std::uint64_t truncated_frames = 0;     // captured length shorter than the datagram (snaplen)
+  std::uint64_t bad_ip_header = 0;            // version, header length, header checksum
+  std::uint64_t bad_udp_length = 0;           // UDP length below 8 or beyond the bytes present
+  std::uint64_t udp_checksum_errors = 0;      // non-zero checksum that does not verify
+  std::uint64_t truncated_frames = 0;         // captured length shorter than the datagram (snaplen)
   std::uint64_t ip_length_exceeds_frame = 0;  // accepted: UDP length fitted the frame
   std::uint64_t fragments = 0;
-  std::uint64_t fragment_timeouts = 0;    // stale reassemblies discarded
-  std::uint64_t fragment_overlaps = 0;    // a fragment rewrote bytes already received
-  std::uint64_t fragment_evictions = 0;   // all reassembly slots busy: oldest dropped
-  std::uint64_t fragments_bad = 0;        // beyond 64 KiB, or inconsistent length
+  std::uint64_t fragment_timeouts = 0;   // stale reassemblies discarded
+  std::uint64_t fragment_overlaps = 0;   // a fragment rewrote bytes already received
+  std::uint64_t fragment_evictions = 0;  // all reassembly slots busy: oldest dropped
+  std::uint64_t fragments_bad = 0;       // beyond 64 KiB, or inconsistent length
   std::uint64_t reassembled = 0;
 };
 
@@ -78,9 +78,9 @@ class Ipv4Reassembler {
     std::uint16_t id = 0;
     std::uint8_t proto = 0;
     std::int64_t first_t_ns = 0;
-    std::uint32_t total = 0;  // 0 until the last fragment arrived
-    std::vector<std::uint8_t> data;   // 65536 bytes
-    std::vector<std::uint8_t> have;   // one flag per 8-byte unit
+    std::uint32_t total = 0;         // 0 until the last fragment arrived
+    std::vector<std::uint8_t> data;  // 65536 bytes
+    std::vector<std::uint8_t> have;  // one flag per 8-byte unit
   };
   std::vector<Slot> slots_;
   std::int64_t timeout_ns_ = 0;
@@ -102,8 +102,8 @@ class PcapReader {
 
  private:
   bool parse_frame(std::span<const std::uint8_t> frame, bool frame_truncated, std::int64_t t_ns, Datagram& out);
-  bool parse_udp(std::uint32_t src, std::uint32_t dst, std::span<const std::uint8_t> ip_payload,
-                 std::int64_t t_ns, bool reassembled, Datagram& out);
+  bool parse_udp(std::uint32_t src, std::uint32_t dst, std::span<const std::uint8_t> ip_payload, std::int64_t t_ns,
+                 bool reassembled, Datagram& out);
   std::uint32_t rd32(const std::uint8_t* p) const;
   std::uint16_t rd16(const std::uint8_t* p) const;
 

@@ -32,16 +32,17 @@ const char* to_string(Profile p);
 
 struct SensorInfo {
   Profile profile = Profile::kLegacy;
-  std::uint32_t pixels_per_column = 0;   // N: 16, 32, 64 or 128
-  std::uint32_t columns_per_frame = 0;   // W: 512, 1024 or 2048
+  std::uint32_t pixels_per_column = 0;  // N: 16, 32, 64 or 128
+  std::uint32_t columns_per_frame = 0;  // W: 512, 1024 or 2048
   std::uint32_t columns_per_packet = 16;
   std::uint32_t column_window_first = 0, column_window_last = 0;  // inclusive, may wrap
   double frequency_hz = 10.0;
   std::vector<double> beam_altitude_deg;  // by beam (pixel index in the packet)
   std::vector<double> beam_azimuth_deg;
-  std::vector<int> pixel_shift_by_row;    // informational: scans are not destaggered
+  std::vector<int> pixel_shift_by_row;  // informational: scans are not destaggered
   double lidar_origin_to_beam_origin_mm = 0.0;
-  std::array<double, 16> lidar_to_sensor_transform{-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1};  // row-major, mm
+  std::array<double, 16> lidar_to_sensor_transform{-1, 0, 0, 0,     0, -1, 0, 0,
+                                                   0,  0, 1, 36.18, 0, 0,  0, 1};  // row-major, mm
   std::string prod_line;
   std::uint64_t serial = 0;   // 0 = unknown: not checked against RNG19 headers
   std::uint32_t init_id = 0;  // 0 = unknown
@@ -66,8 +67,8 @@ PacketFormat packet_format(Profile profile, std::uint32_t pixels, std::uint32_t 
 struct ColumnFields {
   std::uint64_t timestamp_ns = 0;
   std::uint16_t measurement_id = 0;
-  std::uint16_t frame_id = 0;        // LEGACY: per column; RNG19: the packet header's
-  std::uint32_t encoder_count = 0;   // LEGACY only (RNG19: measurement_id x 90112 / W)
+  std::uint16_t frame_id = 0;       // LEGACY: per column; RNG19: the packet header's
+  std::uint32_t encoder_count = 0;  // LEGACY only (RNG19: measurement_id x 90112 / W)
   std::uint32_t status = 0;
   bool valid = false;
 };

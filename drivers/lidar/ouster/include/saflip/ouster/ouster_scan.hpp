@@ -70,8 +70,8 @@ class ScanAssembler {
   BeamOrder order_{};
   std::array<hal::LidarScan, 2> scans_{};
   std::size_t cur_ = 0, done_ = 1;
-  std::vector<float> cos_enc_, sin_enc_;             // by column
-  std::vector<Eigen::Vector3f> offset_m_;           // by column: R n (cos, sin, 0) + t, in m
+  std::vector<float> cos_enc_, sin_enc_;   // by column
+  std::vector<Eigen::Vector3f> offset_m_;  // by column: R n (cos, sin, 0) + t, in m
   // Per beam, the formula regrouped so a point costs three multiply-adds per axis:
   //   p_m = (r - n) * (cos(theta_e) u + sin(theta_e) v + w) + offset(column)
   // with u, v, w already rotated by lidar_to_sensor and scaled to metres (derivation in .cpp).
@@ -83,7 +83,7 @@ class ScanAssembler {
   Eigen::Matrix3f rot_ = Eigen::Matrix3f::Identity();  // lidar_to_sensor rotation
   Eigen::Vector3f trans_mm_ = Eigen::Vector3f::Zero();
   float n_mm_ = 0.0F;
-  std::vector<std::uint8_t> received_;               // by column, this scan
+  std::vector<std::uint8_t> received_;  // by column, this scan
   std::uint32_t window_columns_ = 0;
   std::uint32_t received_count_ = 0;
   std::uint32_t packets_ = 0;

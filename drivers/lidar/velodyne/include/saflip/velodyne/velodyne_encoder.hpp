@@ -18,7 +18,9 @@ struct EncoderConfig {
 };
 
 /// Columns carried by one packet: 24 single-return, 12 in dual mode.
-constexpr std::uint32_t columns_per_packet(ReturnMode m) { return m == ReturnMode::kDual ? 12U : 24U; }
+constexpr std::uint32_t columns_per_packet(ReturnMode m) {
+  return m == ReturnMode::kDual ? 12U : 24U;
+}
 
 /// Builds one packet. `ranges_m` and `intensity` hold columns_per_packet(mode) columns of 16 rings,
 /// column-major (index = column * 16 + ring, ring 0 lowest), the layout a decoded scan has. In dual

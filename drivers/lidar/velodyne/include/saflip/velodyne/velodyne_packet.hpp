@@ -39,9 +39,9 @@ enum class Model : std::uint8_t { kVlp16, kPuckLite, kVlp16HiRes };
 enum class ReturnMode : std::uint8_t { kStrongest = 0x37, kLast = 0x38, kDual = 0x39 };
 
 struct ModelInfo {
-  std::string_view name;                     // as on the command line: vlp16, puck-lite, vlp16-hires
-  std::array<float, kLasers> vertical_deg;   // by laser id (params/VLP16db.yaml, VLP16_hires_db.yaml)
-  std::array<std::uint8_t, 2> product_ids;   // accepted values of byte 1205
+  std::string_view name;                    // as on the command line: vlp16, puck-lite, vlp16-hires
+  std::array<float, kLasers> vertical_deg;  // by laser id (params/VLP16db.yaml, VLP16_hires_db.yaml)
+  std::array<std::uint8_t, 2> product_ids;  // accepted values of byte 1205
 };
 
 /// Static table of a model. No allocation, O(1).

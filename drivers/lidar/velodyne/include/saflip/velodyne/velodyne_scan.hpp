@@ -88,7 +88,7 @@ class ScanAssembler {
   bool have_prev_ = false;
   std::uint32_t prev_packet_us_ = 0;
   std::int32_t prev_column_az_ = 0;
-  std::uint32_t scan_start_us_ = 0;      // packet timestamp of the scan's first column
+  std::uint32_t scan_start_us_ = 0;         // packet timestamp of the scan's first column
   std::uint32_t scan_start_offset_ns_ = 0;  // that column's offset inside its packet
   std::uint32_t scan_packets_ = 0;
   std::uint32_t scan_lost_packets_ = 0;
