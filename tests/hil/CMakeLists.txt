@@ -44,11 +44,12 @@ endif()
 
 set(SAFLIP_HIL_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh)
 # saflip_add_hil_test(NAME <test> SCENARIO <script> [ARGS ...] [MODULES ko ...] [TIMEOUT s]
-#                     [EXPECT_EXIT code])
+#                     [EXPECT_EXIT code] [SERIAL])
+# SERIAL: the scenario measures rates or latencies, so ctest runs it with nothing else beside it.
 # Runs the scenario through hil_run.sh; EXPECT_EXIT turns a test of the runner itself around: it
 # passes only when the runner exits with exactly that code.
 function(saflip_add_hil_test)
-  cmake_parse_arguments(ARG "" "NAME;SCENARIO;TIMEOUT;EXPECT_EXIT" "ARGS;MODULES" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "NAME;SCENARIO;TIMEOUT;EXPECT_EXIT" "ARGS;MODULES" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 50)
   endif()
@@ -64,6 +65,9 @@ function(saflip_add_hil_test)
   add_test(NAME ${ARG_NAME} COMMAND ${cmd})
   math(EXPR ctest_timeout "${ARG_TIMEOUT} + 15")
   set_tests_properties(${ARG_NAME} PROPERTIES LABELS hil TIMEOUT ${ctest_timeout})
+  if(ARG_SERIAL)
+    set_tests_properties(${ARG_NAME} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endfunction()
 
 set(s ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
@@ -73,10 +77,11 @@ saflip_add_hil_test(NAME hil_runner_reports_failure SCENARIO ${s}/selftest_fail.
 saflip_add_hil_test(NAME hil_runner_reports_timeout SCENARIO ${s}/selftest_hang.sh TIMEOUT 12 EXPECT_EXIT 124)
 # Scenario 1: simulated IMU -> saflip's IMU source; rate, values, drop, staleness.
 saflip_add_hil_test(NAME hil_imu_sim_to_source SCENARIO ${s}/imu_sim_to_source.sh
-  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_IMU_PROBE} ${CMAKE_CURRENT_SOURCE_DIR}/imu_profile.csv)
+  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_IMU_PROBE} ${CMAKE_CURRENT_SOURCE_DIR}/imu_profile.csv SERIAL)
 # Scenario 2: can-utils interoperation on golden.json.
 saflip_add_hil_test(NAME hil_can_utils_interop SCENARIO ${s}/can_utils_interop.sh
-  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_SHARED_DATA}/dronecan/golden.json ${CMAKE_CURRENT_SOURCE_DIR}/golden_interop.py)
+  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_SHARED_DATA}/dronecan/golden.json ${CMAKE_CURRENT_SOURCE_DIR}/golden_interop.py
+  SERIAL)
 # The SocketCAN driver itself: FD, timestamps, filters, kernel drops, error frames, ENOBUFS, reopen.
 saflip_add_hil_test(NAME hil_socketcan_driver SCENARIO ${s}/socketcan_driver.sh ARGS ${SAFLIP_HIL_SOCKETCAN_PROBE}
-  MODULES net/sched/sch_plug.ko)
+  MODULES net/sched/sch_plug.ko SERIAL)

@@ -89,14 +89,16 @@ mount -t sysfs sysfs /sys
 mount -t tmpfs tmpfs /run
 mods=/usr/lib/uml/modules/\$(uname -r)/kernel
 setup_ok=1
-# No kmod on these machines: load modules with finit_module(2) from python3.
-for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko$modules; do
-  python3 -c 'import ctypes, os, sys
+# No kmod on these machines: load the modules, in order, with finit_module(2) from one python3.
+python3 -c 'import ctypes, os, sys
 libc = ctypes.CDLL(None, use_errno=True)
-fd = os.open(sys.argv[1], os.O_RDONLY)
-sys.exit(0 if libc.syscall(313, fd, b"", 0) == 0 else ctypes.get_errno())' "\$mods/\$m" \
-    || { echo "hil_run(guest): loading \$m failed"; setup_ok=0; }
-done
+for path in sys.argv[1:]:
+    fd = os.open(path, os.O_RDONLY)
+    if libc.syscall(313, fd, b"", 0) != 0:
+        print("hil_run(guest): loading", path, "failed:", os.strerror(ctypes.get_errno()))
+        sys.exit(1)' \
+  \$mods/net/can/can.ko \$mods/net/can/can-raw.ko \$mods/drivers/net/can/dev/can-dev.ko \
+  \$mods/drivers/net/can/vcan.ko$(for m in $modules; do printf ' $mods/%s' "$m"; done) || setup_ok=0
 ip link set lo up && ip link add dev vcan0 type vcan && ip link set vcan0 up || setup_ok=0
 if [ \$setup_ok = 1 ]; then
   cd $(quote "$(pwd)")
@@ -125,6 +127,10 @@ INIT
   fi
   rc=$(cat "$work/result")
   case "$rc" in ''|*[!0-9]*) echo "hil_run: malformed result '$rc'" >&2; exit 124 ;; esac
+  if [ "$rc" -ne 0 ]; then
+    echo "hil_run: scenario exit $rc; guest console:" >&2
+    tail -n 20 "$work/uml.log" >&2
+  fi
   exit "$rc"
 }
 

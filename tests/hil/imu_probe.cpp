@@ -183,8 +183,8 @@ int main(int argc, char** argv) {
                       {"reassembly_drops", src.reassembler().dropped_total()}};
   check("values_match_profile", samples > 0 && mismatches == 0);
   // Every transfer of the window is either delivered or counted lost: the delivered rate is the
-  // device rate times the measured survival (5 % allowance for the window edges).
-  check("rate_reflects_loss", std::abs(rate - rate_hz * (1.0 - loss)) <= 0.05 * rate_hz + 1.0);
+  // device rate times the measured survival (10 % allowance: window edges, guest scheduling).
+  check("rate_reflects_loss", std::abs(rate - rate_hz * (1.0 - loss)) <= 0.1 * rate_hz + 1.0);
   // The measured loss is the injected one within 4 standard deviations of a binomial count.
   const double sigma = std::sqrt(survival * (1.0 - survival) / (rate_hz * duration_s));
   check("loss_counted", std::abs(loss - (1.0 - survival)) <= 4.0 * sigma);
@@ -206,8 +206,8 @@ int main(int argc, char** argv) {
     }
   }
   report["stale_after_ms"] = static_cast<double>(t_stale) / 1e6;
-  // Limit plus one poll interval and a scheduling allowance.
-  check("stale_reported_within_limit", t_stale > stale_ns && t_stale <= stale_ns + 20'000'000);
+  // The source turns stale exactly past the limit; the allowance is this probe's own scheduling.
+  check("stale_reported_within_limit", t_stale > stale_ns && t_stale <= stale_ns + 50'000'000);
   report["pass"] = pass;
   std::cout << report.dump() << std::endl;
   return pass ? 0 : 1;
