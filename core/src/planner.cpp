@@ -14,13 +14,15 @@ const MissionOutput& Planner::cycle(const ScanView& scan, const MissionInput& in
   bool ok = scan_.process(scan.points_sensor, scan.rings, scan.columns, scan.T_map_sensor, in.vehicle,
                           params_.view, params_.filter);
   // A refused scan leaves both sets empty, and an index refusing a layout is empty too.
-  ok = surface_index_.rebuild(scan_.surface_map(), scan_.rings(), scan_.columns()) && ok;
-  ok = all_index_.rebuild(scan_.all_map(), scan_.rings(), scan_.columns()) && ok;
+  ok = surface_index_.rebuild(scan_.surface_map(), scan_.rings(), scan_.surface_columns()) && ok;
+  // Every point, in the sensor frame (a refused scan leaves this index empty too).
+  ok = (ok ? all_index_.rebuild(scan.points_sensor, scan.rings, scan.columns) : all_index_.rebuild({}, 0, 0)) && ok;
   if (!ok) {
     ++refused_scans_;
   }
   const OrganisedSource surface(surface_index_, scan_.surface_map());
-  const OrganisedSource all(all_index_, scan_.all_map());
+  const OrganisedSource all_sensor(all_index_, scan.points_sensor);
+  const SensorFrameSource all(all_sensor, scan.T_map_sensor);
   return mission_.update(in, surface, all);
 }
 

@@ -1,54 +1,106 @@
 #include "saflip/core/surface_filter.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <new>
 
 namespace saflip::core {
+namespace {
+
+struct BlockConstants {
+  // The filter runs in the sensor frame: distances and angles do not change under a rigid
+  // transform, so the vehicle position, the camera heading and `up` are moved into the sensor
+  // frame once per scan instead of moving every point into map. Only kept points are transformed.
+  float x[3];   // vehicle position, sensor frame
+  float h[3];   // horizontal camera heading, sensor frame
+  float up[3];  // map up, sensor frame
+  SurfaceFilter f;
+};
+
+struct Block {
+  static constexpr std::uint32_t kSize = 64;
+  alignas(64) float sx[kSize], sy[kSize], sz[kSize];
+  alignas(64) std::uint32_t keep[kSize];    // all ones when kept, else 0
+  alignas(64) std::uint32_t finite[kSize];  // 1 when finite
+};
+
+// The surface-of-interest tests (DESIGN 4.3), SoA and branch-free so the compiler vectorises the
+// loop. Same tests as SurfaceFilter::keep; a NaN coordinate fails every comparison.
+void filter_block(Block& b, std::uint32_t n, const BlockConstants& k) {
+  const SurfaceFilter& f = k.f;
+  const std::uint32_t keep_all = f.keep_all ? 1U : 0U;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const float sum = b.sx[i] + b.sy[i] + b.sz[i];
+    const std::uint32_t is_finite = static_cast<std::uint32_t>((sum - sum) == 0.0F);  // not NaN, not inf
+    const float rx = b.sx[i] - k.x[0];
+    const float ry = b.sy[i] - k.x[1];
+    const float rz = b.sz[i] - k.x[2];
+    const float r2 = rx * rx + ry * ry + rz * rz;
+    const float up = rx * k.up[0] + ry * k.up[1] + rz * k.up[2];
+    const float rxy2 = r2 - up * up;
+    const float along = rx * k.h[0] + ry * k.h[1] + rz * k.h[2];
+    const std::uint32_t in_cone = static_cast<std::uint32_t>(along > 0.0F) &
+                                  static_cast<std::uint32_t>(along * along >= f.cos2_h * rxy2) &
+                                  static_cast<std::uint32_t>(up * up <= f.tan2_v * rxy2) &
+                                  static_cast<std::uint32_t>(r2 >= f.range_min2) &
+                                  static_cast<std::uint32_t>(r2 <= f.range_max2) &
+                                  static_cast<std::uint32_t>(up >= f.ground_floor_m);
+    const std::uint32_t keep = is_finite & (keep_all | in_cone);
+    b.finite[i] = is_finite;
+    b.keep[i] = 0U - keep;
+  }
+}
+
+}  // namespace
 
 SurfaceFilter SurfaceFilter::from(const FilterParams& f, const ViewParams& v) {
   SurfaceFilter s;
   s.keep_all = f.mode == FilterMode::kNone;
   const double half_h = v.hfov_rad / 2.0 + f.margin_rad;
   const double half_v = v.vfov_rad / 2.0 + f.margin_rad;
-  s.cos_h = static_cast<float>(std::cos(half_h));
+  const double cos_h = std::cos(half_h);
+  s.cos2_h = static_cast<float>(cos_h * cos_h);
   const double tan_v = std::tan(half_v);
   s.tan2_v = static_cast<float>(tan_v * tan_v);
   s.range_min2 = static_cast<float>(f.range_min_m * f.range_min_m);
   s.range_max2 = static_cast<float>(f.range_max_m * f.range_max_m);
-  s.ground_band_m = static_cast<float>(f.ground_band_m);
+  s.ground_floor_m = f.ground_band_m > 0.0 ? static_cast<float>(-f.ground_band_m)
+                                           : -std::numeric_limits<float>::infinity();
   return s;
 }
 
-bool SurfaceFilter::keep(const Eigen::Vector3f& r, const Eigen::Vector2f& h) const {
-  if (keep_all) {
-    return true;
+SensorFrameSource::SensorFrameSource(const NearestSource& inner_sensor_frame, const Transform& T_map_sensor)
+    : inner_(&inner_sensor_frame),
+      R_map_sensor_(T_map_sensor.linear().cast<float>()),
+      t_map_sensor_(T_map_sensor.translation().cast<float>()) {}
+
+bool SensorFrameSource::nearest(const Eigen::Vector3f& q_map, Eigen::Vector3f& p_map) const {
+  const Eigen::Vector3f q_sensor = R_map_sensor_.transpose() * (q_map - t_map_sensor_);
+  Eigen::Vector3f p_sensor;
+  if (!inner_->nearest(q_sensor, p_sensor)) {
+    return false;
   }
-  const float rxy2 = r.x() * r.x() + r.y() * r.y();
-  const float r2 = rxy2 + r.z() * r.z();
-  const float along = r.x() * h.x() + r.y() * h.y();
-  // Horizontal cone: along / |r_xy| >= cos_h, with along > 0 (squared form avoids the sqrt).
-  const bool in_h = along > 0.0F && along * along >= cos_h * cos_h * rxy2;
-  // Vertical cone: |r.z| <= tan_v |r_xy|.
-  const bool in_v = r.z() * r.z() <= tan2_v * rxy2;
-  const bool in_range = r2 >= range_min2 && r2 <= range_max2;
-  const bool above_band = ground_band_m <= 0.0F || r.z() >= -ground_band_m;
-  return in_h && in_v && in_range && above_band;
+  p_map = R_map_sensor_ * p_sensor + t_map_sensor_;
+  return true;
 }
+
+bool SensorFrameSource::any_within(const Eigen::Vector3f& q_map, float radius_m) const {
+  return inner_->any_within(R_map_sensor_.transpose() * (q_map - t_map_sensor_), radius_m);
+}
+
 
 bool ScanProcessor::init(std::uint32_t max_points) {
   if (max_points == 0) {
     return false;
   }
-  all_.reset(new (std::nothrow) Eigen::Vector3f[max_points]);
   surface_.reset(new (std::nothrow) Eigen::Vector3f[max_points]);
-  if (!all_ || !surface_) {
-    all_.reset();
-    surface_.reset();
+  if (!surface_) {
     return false;
   }
   capacity_ = max_points;
-  size_ = rings_ = columns_ = finite_ = kept_ = 0;
+  size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = 0;
   return true;
 }
 
@@ -57,36 +109,77 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
                             const ViewParams& view, const FilterParams& filter) {
   const std::uint64_t n = static_cast<std::uint64_t>(rings) * columns;
   if (capacity_ == 0 || n == 0 || n > capacity_ || points_sensor.size() != n) {
-    size_ = rings_ = columns_ = finite_ = kept_ = 0;
+    size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = 0;
     ++refused_;
     return false;
   }
-  size_ = static_cast<std::uint32_t>(n);
   rings_ = rings;
   columns_ = columns;
+  // The filter runs on blocks of points laid out as separate x, y, z arrays: that loop has no
+  // branch and unit strides, so the compiler vectorises it. Columns that keep nothing (most of a
+  // spinning LiDAR's, outside the view cone) are never transformed or written.
   const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
   const Eigen::Vector3f t = T_map_sensor.translation().cast<float>();
-  const Eigen::Vector3f x = vehicle.p_map_m.cast<float>();
   const double heading = vehicle.yaw_rad + view.camera_yaw_rad;
-  const Eigen::Vector2f h(static_cast<float>(std::cos(heading)), static_cast<float>(std::sin(heading)));
-  const SurfaceFilter f = SurfaceFilter::from(filter, view);
-  const Eigen::Vector3f nan_point = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  const Eigen::Vector3f h_map(static_cast<float>(std::cos(heading)), static_cast<float>(std::sin(heading)), 0.0F);
+  const Eigen::Vector3f x_sensor = R.transpose() * (vehicle.p_map_m.cast<float>() - t);
+  const Eigen::Vector3f h_sensor = R.transpose() * h_map;
+  const Eigen::Vector3f up_sensor = R.transpose() * Eigen::Vector3f::UnitZ();
+  BlockConstants k;
+  for (int i = 0; i < 3; ++i) {
+    k.x[i] = x_sensor(i);
+    k.h[i] = h_sensor(i);
+    k.up[i] = up_sensor(i);
+  }
+  k.f = SurfaceFilter::from(filter, view);
+  const std::uint32_t nan_bits = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN());
 
+  Block b;
   std::uint32_t finite = 0;
   std::uint32_t kept = 0;
-  Eigen::Vector3f* all = all_.get();
-  Eigen::Vector3f* surface = surface_.get();
-  for (std::uint32_t i = 0; i < size_; ++i) {
-    const Eigen::Vector3f& ps = points_sensor[i];
-    // A NaN coordinate propagates through the transform, so the sum test catches every kind.
-    const Eigen::Vector3f p = R * ps + t;
-    all[i] = p;
-    const bool is_finite = std::isfinite(p.x() + p.y() + p.z());
-    const bool k = is_finite && f.keep(p - x, h);
-    finite += is_finite ? 1U : 0U;
-    kept += k ? 1U : 0U;
-    surface[i] = k ? p : nan_point;
+  std::uint32_t out_columns = 0;
+  const Eigen::Vector3f* in = points_sensor.data();
+  for (std::uint32_t c = 0; c < columns; ++c) {
+    const Eigen::Vector3f* src = in + std::size_t{c} * rings;
+    Eigen::Vector3f* dst = surface_.get() + std::size_t{out_columns} * rings;
+    std::uint32_t column_kept = 0;
+    for (std::uint32_t r0 = 0; r0 < rings; r0 += Block::kSize) {
+      const std::uint32_t m = std::min(Block::kSize, rings - r0);
+      for (std::uint32_t i = 0; i < m; ++i) {
+        b.sx[i] = src[r0 + i].x();
+        b.sy[i] = src[r0 + i].y();
+        b.sz[i] = src[r0 + i].z();
+      }
+      filter_block(b, m, k);
+      std::uint32_t block_kept = 0;
+      for (std::uint32_t i = 0; i < m; ++i) {
+        block_kept += b.keep[i] & 1U;
+        finite += b.finite[i];
+      }
+      if (block_kept == 0 && column_kept == 0) {
+        continue;  // nothing of this column so far: no need to write (the slot may be reused)
+      }
+      if (column_kept == 0 && r0 > 0) {
+        // The first kept block of a column that skipped earlier blocks: those rows are NaN.
+        for (std::uint32_t i = 0; i < r0; ++i) {
+          dst[i] = Eigen::Vector3f::Constant(std::bit_cast<float>(nan_bits));
+        }
+      }
+      for (std::uint32_t i = 0; i < m; ++i) {
+        const std::uint32_t keep_bits = b.keep[i];
+        const Eigen::Vector3f p = R * src[r0 + i] + t;
+        const auto select = [keep_bits, nan_bits](float v) {
+          return std::bit_cast<float>((std::bit_cast<std::uint32_t>(v) & keep_bits) | (nan_bits & ~keep_bits));
+        };
+        dst[r0 + i] = Eigen::Vector3f(select(p.x()), select(p.y()), select(p.z()));
+      }
+      column_kept += block_kept;
+    }
+    kept += column_kept;
+    out_columns += column_kept > 0 ? 1U : 0U;
   }
+  surface_columns_ = out_columns;
+  size_ = out_columns * rings;
   finite_ = finite;
   kept_ = kept;
   return true;

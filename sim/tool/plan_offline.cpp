@@ -35,7 +35,7 @@ OfflinePlan plan_offline(const sim::PointCloud& cloud, const core::ViewPose& pos
   core::OrganisedIndex index;
   if (!scan.init(n) || !index.init(n, rings) ||
       !scan.process(points, rings, columns, core::Transform::Identity(), pose, params.view, params.filter) ||
-      !index.rebuild(scan.surface_map(), rings, columns)) {
+      !index.rebuild(scan.surface_map(), rings, scan.surface_columns())) {
     return plan;
   }
   plan.kept = scan.kept_points();

@@ -36,7 +36,7 @@ void process(Processed& p, const test::Scene& s, const ViewPose& vehicle, const 
   ASSERT_TRUE(p.scan.init(static_cast<std::uint32_t>(s.points.size())));
   ASSERT_TRUE(p.index.init(static_cast<std::uint32_t>(s.points.size()), s.rings));
   ASSERT_TRUE(p.scan.process(s.points, s.rings, s.columns, core::Transform::Identity(), vehicle, ViewParams{}, f));
-  ASSERT_TRUE(p.index.rebuild(p.scan.surface_map(), s.rings, s.columns));
+  ASSERT_TRUE(p.index.rebuild(p.scan.surface_map(), s.rings, p.scan.surface_columns()));
 }
 
 TEST(SurfaceFilter, GivenVehicle10mAboveBenchFloor20mFromFace_WhenFilterNone_ThenNearestIsTheFloor) {
@@ -127,7 +127,7 @@ TEST(SurfaceFilter, GivenPointsAroundTheCone_WhenTesting_ThenOnlyThoseInsideAngl
   EXPECT_TRUE(sf.keep(at(49, 0, 0), h));
 }
 
-TEST(ScanProcessor, GivenSensorFramePointsAndATransform_WhenProcessing_ThenAllPointsAreInMapAndRejectsAreNaN) {
+TEST(ScanProcessor, GivenSensorFramePointsAndATransform_WhenProcessing_ThenKeptPointsAreInMapAndRejectsAreNaN) {
   // Sensor 2 m up, yawed 90 deg left: sensor +x is map +y.
   const core::Transform T_map_sensor =
       core::make_transform(Vector3d(0, 0, 2), Eigen::Quaterniond(Eigen::AngleAxisd(90 * kDeg, Vector3d::UnitZ())));
@@ -142,19 +142,60 @@ TEST(ScanProcessor, GivenSensorFramePointsAndATransform_WhenProcessing_ThenAllPo
   ASSERT_TRUE(scan.init(4));
   const ViewPose vehicle{Vector3d(0, 0, 2), 90 * kDeg};
   ASSERT_TRUE(scan.process(sensor, 2, 2, T_map_sensor, vehicle, ViewParams{}, FilterParams{}));
-  const auto all = scan.all_map();
+  // Column 0 keeps its first point; column 1 keeps nothing and is left out.
   const auto surf = scan.surface_map();
-  ASSERT_EQ(all.size(), 4U);
-  EXPECT_TRUE(all[0].isApprox(Eigen::Vector3f(0, 20, 2), 1e-5F));
-  EXPECT_TRUE(all[1].isApprox(Eigen::Vector3f(0, -20, 2), 1e-5F));
-  EXPECT_TRUE(std::isnan(all[2].x()));
-  EXPECT_TRUE(all[3].isApprox(Eigen::Vector3f(20, 0, 2), 1e-5F));
-  EXPECT_TRUE(surf[0].isApprox(all[0]));
+  ASSERT_EQ(scan.surface_columns(), 1U);
+  ASSERT_EQ(surf.size(), 2U);
+  EXPECT_TRUE(surf[0].isApprox(Eigen::Vector3f(0, 20, 2), 1e-5F)) << surf[0].transpose();
   EXPECT_TRUE(std::isnan(surf[1].x()));
-  EXPECT_TRUE(std::isnan(surf[2].x()));
-  EXPECT_TRUE(std::isnan(surf[3].x()));
   EXPECT_EQ(scan.finite_points(), 3U);
   EXPECT_EQ(scan.kept_points(), 1U);
+  // With no filter every finite point is kept, transformed.
+  FilterParams none;
+  none.mode = FilterMode::kNone;
+  ASSERT_TRUE(scan.process(sensor, 2, 2, T_map_sensor, vehicle, ViewParams{}, none));
+  ASSERT_EQ(scan.surface_map().size(), 4U);
+  EXPECT_TRUE(scan.surface_map()[1].isApprox(Eigen::Vector3f(0, -20, 2), 1e-5F));
+  EXPECT_TRUE(scan.surface_map()[3].isApprox(Eigen::Vector3f(20, 0, 2), 1e-5F));
+  EXPECT_TRUE(std::isnan(scan.surface_map()[2].x()));
+  EXPECT_EQ(scan.kept_points(), 3U);
+}
+
+TEST(SensorFrameSource, GivenAnIndexInTheSensorFrame_WhenAskedInMap_ThenAnswersAreInMap) {
+  const core::Transform T_map_sensor =
+      core::make_transform(Vector3d(5, -3, 2), Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDeg, Vector3d::UnitZ())));
+  const test::Scene sensor = test::plane_x(10.0F, -5.0F, 5.0F, -2.0F, 2.0F, 0.5F);
+  const test::IndexedScene indexed(sensor);
+  const core::SensorFrameSource src(indexed.source(), T_map_sensor);
+  // The sensor-frame point (10, 0, 0) in map:
+  const Eigen::Vector3f foot_map = (T_map_sensor * Vector3d(10, 0, 0)).cast<float>();
+  const Eigen::Vector3f q_map = (T_map_sensor * Vector3d(7, 0, 0)).cast<float>();
+  Eigen::Vector3f p;
+  ASSERT_TRUE(src.nearest(q_map, p));
+  EXPECT_TRUE(p.isApprox(foot_map, 1e-5F)) << p.transpose();
+  EXPECT_TRUE(src.any_within(q_map, 3.01F));
+  EXPECT_FALSE(src.any_within(q_map, 2.99F));
+}
+
+TEST(ScanProcessor, GivenColumnsWithoutKeptPoints_WhenProcessing_ThenOnlyKeptColumnsRemainInOrder) {
+  // 3 rings x 4 columns; columns 1 and 3 are behind the vehicle.
+  std::vector<Eigen::Vector3f> pts;
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 3; ++r) {
+      const float x = (c % 2 == 0 ? 20.0F : -20.0F);
+      pts.emplace_back(x, static_cast<float>(c), static_cast<float>(r));
+    }
+  }
+  ScanProcessor scan;
+  ASSERT_TRUE(scan.init(12));
+  ASSERT_TRUE(scan.process(pts, 3, 4, core::Transform::Identity(), ViewPose{}, ViewParams{}, FilterParams{}));
+  ASSERT_EQ(scan.surface_columns(), 2U);
+  ASSERT_EQ(scan.surface_map().size(), 6U);
+  EXPECT_EQ(scan.surface_map()[0], pts[0]);
+  EXPECT_EQ(scan.surface_map()[2], pts[2]);
+  EXPECT_EQ(scan.surface_map()[3], pts[6]);  // column 2 follows column 0
+  EXPECT_EQ(scan.surface_map()[5], pts[8]);
+  EXPECT_EQ(scan.kept_points(), 6U);
 }
 
 TEST(ScanProcessor, GivenScanLargerThanCapacityOrWrongLayout_WhenProcessing_ThenRefusedAndCounted) {
@@ -165,7 +206,7 @@ TEST(ScanProcessor, GivenScanLargerThanCapacityOrWrongLayout_WhenProcessing_Then
   EXPECT_FALSE(scan.process(std::span(five).first(4), 3, 1, core::Transform::Identity(), ViewPose{}, ViewParams{},
                             FilterParams{}));
   EXPECT_EQ(scan.refused_scans(), 2U);
-  EXPECT_TRUE(scan.all_map().empty());
+  EXPECT_TRUE(scan.surface_map().empty());
   EXPECT_FALSE(ScanProcessor{}.init(0));
 }
 

@@ -4,8 +4,10 @@
 // index over every scan point for safety's clearance, then the mission update (horizon + safety).
 //
 // Why two indexes: the horizon must see only the face (4.3) but clearance is against every point
-// (4.5). Rebuilding the organised index is one streaming pass, cheaper than any per-reference
-// brute-force clearance test over the whole scan (see bench/planner_bench.cpp).
+// (4.5). Rebuilding the organised index is one streaming read, far cheaper than a brute-force
+// clearance test of N references against the whole scan (N passes). The clearance index is built
+// on the caller's sensor-frame scan as it is (no transformed copy) and asked through
+// SensorFrameSource; the scan must therefore stay unchanged until cycle() returns.
 //
 // Threading: one thread. init() allocates; cycle() does not (guard-tested).
 
@@ -34,7 +36,7 @@ class Planner {
   bool init(const PlannerParams& params, const MissionRoute& route, std::uint32_t max_points,
             std::uint32_t max_rings);
 
-  /// Filter + both index rebuilds + mission update. A scan that does not fit is counted and the
+  /// Filter + both index rebuilds + mission update; `scan.points_sensor` is read during the call only. A scan that does not fit is counted and the
   /// mission runs on empty sets (no surface -> HOLD). No allocation; O(points + N queries).
   const MissionOutput& cycle(const ScanView& scan, const MissionInput& in);
 

@@ -1,11 +1,15 @@
 #pragma once
 // Scan processing (DESIGN 4.3, 4.6): the organised scan arrives in the sensor frame; one pass
-// transforms every point to `map` with T_map_sensor and applies the surface-of-interest filter.
-// Two organised buffers come out, same layout as the input (rings x columns, column-major):
-//   - all_map():     every point in map (invalid input stays NaN) - safety's clearance set;
-//   - surface_map(): the points kept by the filter, the rest NaN  - the planner's surface set.
-// Keeping rejected points as NaN (rather than compacting) keeps the scan organised, which the
-// organised index exploits.
+// transforms every point to `map` with T_map_sensor and applies the surface-of-interest filter into
+// one organised buffer (rings x columns, column-major, like the input):
+//   - surface_map(): the points kept by the filter, in map, the rest NaN - the planner's surface
+//     set - holding only the input columns that keep at least one point, in input order
+//     (surface_columns() of them). Within a column rejected points stay as NaN, so the buffer is
+//     still an organised scan, which the organised index exploits; dropping whole columns (the
+//     view cone keeps about a fifth of a spinning LiDAR's azimuths) cuts the memory written and
+//     the index built over it by the same factor. Safety's clearance set (every point) needs no copy: distances do not
+// change under a rigid transform, so the planner indexes the sensor-frame scan itself and moves the
+// query into the sensor frame (SensorFrameSource below) - one buffer write per point saved.
 //
 // The filter keeps a point p when, with r = p - x (x the vehicle position) and the camera
 // heading h = yaw + psi_cam (horizontal; roll and pitch are not part of the view reference):
@@ -22,6 +26,7 @@
 #include <memory>
 #include <span>
 
+#include "saflip/core/nearest_source.hpp"
 #include "saflip/core/planner_params.hpp"
 #include "saflip/core/pose.hpp"
 
@@ -30,16 +35,32 @@ namespace saflip::core {
 /// The filter's thresholds, precomputed once per parameter set (no trig in the per-point loop).
 struct SurfaceFilter {
   bool keep_all = false;
-  float cos_h = 0.0F;       // cos(alpha/2 + margin)
+  float cos2_h = 0.0F;      // cos^2(alpha/2 + margin)
   float tan2_v = 0.0F;      // tan^2(beta/2 + margin)
   float range_min2 = 0.0F;
   float range_max2 = 0.0F;
-  float ground_band_m = 0.0F;  // <= 0: off
+  float ground_floor_m = 0.0F;  // lowest r.z kept: -ground_band_m, or -inf when the band is off
 
   static SurfaceFilter from(const FilterParams& f, const ViewParams& v);
-  /// r = p - x, h = unit horizontal camera heading. O(1), pure.
+  /// r = p - x, h = unit horizontal camera heading. O(1), pure. Inline: it runs once per point
+  /// of every scan, and an out-of-line call there costs more than the test itself.
   [[nodiscard]] bool keep(const Eigen::Vector3f& r, const Eigen::Vector2f& h) const;
 };
+
+inline bool SurfaceFilter::keep(const Eigen::Vector3f& r, const Eigen::Vector2f& h) const {
+  // Bitwise & and | only: no branch, so the per-point loop vectorises. A NaN fails every test.
+  const float rxy2 = r.x() * r.x() + r.y() * r.y();
+  const float r2 = rxy2 + r.z() * r.z();
+  const float along = r.x() * h.x() + r.y() * h.y();
+  // Horizontal cone: along / |r_xy| >= cos_h with along > 0 (squared form avoids the sqrt).
+  const bool in_h = (along > 0.0F) & (along * along >= cos2_h * rxy2);
+  // Vertical cone: |r.z| <= tan_v |r_xy|.
+  const bool in_v = r.z() * r.z() <= tan2_v * rxy2;
+  const bool in_range = (r2 >= range_min2) & (r2 <= range_max2);
+  const bool above_band = r.z() >= ground_floor_m;
+  return keep_all | (in_h & in_v & in_range & above_band);
+}
+
 
 class ScanProcessor {
  public:
@@ -53,10 +74,12 @@ class ScanProcessor {
                const Transform& T_map_sensor, const ViewPose& vehicle, const ViewParams& view,
                const FilterParams& filter);
 
-  [[nodiscard]] std::span<const Eigen::Vector3f> all_map() const { return {all_.get(), size_}; }
+  /// rings() x surface_columns() points.
   [[nodiscard]] std::span<const Eigen::Vector3f> surface_map() const { return {surface_.get(), size_}; }
   [[nodiscard]] std::uint32_t rings() const { return rings_; }
+  /// Columns of the input scan, and of those the columns that kept a point.
   [[nodiscard]] std::uint32_t columns() const { return columns_; }
+  [[nodiscard]] std::uint32_t surface_columns() const { return surface_columns_; }
   /// Finite input points of the last scan, and how many of them the filter kept.
   [[nodiscard]] std::uint32_t finite_points() const { return finite_; }
   [[nodiscard]] std::uint32_t kept_points() const { return kept_; }
@@ -64,11 +87,25 @@ class ScanProcessor {
   [[nodiscard]] std::uint32_t refused_scans() const { return refused_; }
 
  private:
-  std::unique_ptr<Eigen::Vector3f[]> all_;
   std::unique_ptr<Eigen::Vector3f[]> surface_;
   std::uint32_t capacity_ = 0;
-  std::uint32_t size_ = 0, rings_ = 0, columns_ = 0;
+  std::uint32_t size_ = 0, rings_ = 0, columns_ = 0, surface_columns_ = 0;
   std::uint32_t finite_ = 0, kept_ = 0, refused_ = 0;
+};
+
+/// A point set indexed in the sensor frame, asked in map: queries are moved with T_sensor_map and
+/// answers back with T_map_sensor. Exact up to float rounding of the transform (~1e-6 relative).
+/// No allocation; the cost of the inner source plus two 3x3 transforms.
+class SensorFrameSource final : public NearestSource {
+ public:
+  SensorFrameSource(const NearestSource& inner_sensor_frame, const Transform& T_map_sensor);
+  bool nearest(const Eigen::Vector3f& q_map, Eigen::Vector3f& p_map) const override;
+  [[nodiscard]] bool any_within(const Eigen::Vector3f& q_map, float radius_m) const override;
+
+ private:
+  const NearestSource* inner_;
+  Eigen::Matrix3f R_map_sensor_;
+  Eigen::Vector3f t_map_sensor_;
 };
 
 }  // namespace saflip::core
