@@ -159,6 +159,38 @@ TEST(PitWall, GivenBadParametersWhenValidatedThenTheReasonNamesTheParameterAndNo
   EXPECT_NE(validate_pit_wall(p).find("resolution_m"), std::string::npos);
 }
 
+TEST(PitWall, GivenAResolutionTooFineForTheWallThenItIsRefusedInsteadOfAllocated) {
+  PitWallParams p;
+  p.resolution_m = 0.001;
+  EXPECT_NE(validate_pit_wall(p).find("resolution_m"), std::string::npos);
+  EXPECT_EQ(make_pit_wall(p).triangle_count(), 0U);
+}
+
+TEST(Scenes, GivenBadPlaneWallOrBuildingParametersThenTheyAreRefusedWithTheReason) {
+  PlaneWallParams w;
+  EXPECT_EQ(validate_plane_wall(w), "");
+  w.resolution_m = 0.0;
+  EXPECT_NE(validate_plane_wall(w).find("resolution_m"), std::string::npos);
+  EXPECT_EQ(make_plane_wall(w).triangle_count(), 0U);
+  w = PlaneWallParams{};
+  w.width_m = -5.0;
+  EXPECT_NE(validate_plane_wall(w).find("width_m"), std::string::npos);
+  w = PlaneWallParams{};
+  w.gap_width_m = 500.0;
+  EXPECT_NE(validate_plane_wall(w).find("gap_width_m"), std::string::npos);
+  w = PlaneWallParams{};
+  w.resolution_m = 0.01;
+  EXPECT_NE(validate_plane_wall(w).find("4 million"), std::string::npos);
+  BuildingParams b;
+  EXPECT_EQ(validate_building(b), "");
+  b.x_max_m = b.x_min_m;
+  EXPECT_NE(validate_building(b).find("footprint"), std::string::npos);
+  EXPECT_EQ(make_building(b).triangle_count(), 0U);
+  b = BuildingParams{};
+  b.height_m = std::nan("");
+  EXPECT_NE(validate_building(b).find("height_m"), std::string::npos);
+}
+
 TEST(Scenes, GivenAPlaneWallWithAGapWhenRaysFlyThroughAndBesideItThenOnlyTheGapIsOpen) {
   PlaneWallParams p;
   p.gap_width_m = 20.0;

@@ -122,6 +122,11 @@ std::string validate_pit_wall(const PitWallParams& p) {
     return "a convex wall's radius must exceed floor_width_m";
   }
   if (std::abs(p.curvature_per_m) * p.length_m > std::numbers::pi) return "the wall may bend at most 180 degrees";
+  if (p.benches > 1000) return "benches must be <= 1000";
+  const double profile_m = p.floor_width_m + p.crest_width_m +
+                           p.benches * (p.berm_width_m + p.bench_height_m / std::sin(p.face_angle_deg * kDegToRad));
+  const double vertices = (p.length_m / p.resolution_m + 2.0) * (profile_m / p.resolution_m + 2.0 * p.benches + 2.0);
+  if (!(vertices <= kMaxSceneVertices)) return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
   return {};
 }
 

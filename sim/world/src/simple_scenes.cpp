@@ -1,6 +1,7 @@
 // The ctest scenario worlds: plane wall (optionally with a gap) and a box building.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "saflip/sim/world/scenes.hpp"
 
@@ -30,10 +31,45 @@ void add_grid(TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Ve
   }
 }
 
+bool positive(double v) { return v > 0.0 && std::isfinite(v); }
+
+// Vertices of a grid over a w x h rectangle at resolution r.
+double grid_vertices(double w, double h, double r) { return (w / r + 2.0) * (h / r + 2.0); }
+
 }  // namespace
+
+std::string validate_plane_wall(const PlaneWallParams& p) {
+  if (!positive(p.width_m) || !positive(p.height_m) || !positive(p.ground_depth_m)) {
+    return "width_m, height_m and ground_depth_m must be > 0";
+  }
+  if (!positive(p.resolution_m)) return "resolution_m must be > 0";
+  if (!(p.gap_width_m >= 0.0) || !std::isfinite(p.gap_centre_x_m)) return "gap_width_m must be >= 0 and gap_centre_x_m finite";
+  if (p.gap_width_m >= p.width_m) return "gap_width_m must be smaller than width_m";
+  const double v = grid_vertices(p.width_m, p.height_m + p.ground_depth_m, p.resolution_m);
+  if (!(v <= kMaxSceneVertices)) return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
+  return {};
+}
+
+std::string validate_building(const BuildingParams& p) {
+  if (!(p.x_max_m > p.x_min_m) || !(p.y_max_m > p.y_min_m) || !std::isfinite(p.x_max_m - p.x_min_m) ||
+      !std::isfinite(p.y_max_m - p.y_min_m)) {
+    return "the footprint needs x_max_m > x_min_m and y_max_m > y_min_m";
+  }
+  if (!positive(p.height_m) || !(p.ground_margin_m >= 0.0) || !std::isfinite(p.ground_margin_m)) {
+    return "height_m must be > 0 and ground_margin_m >= 0";
+  }
+  if (!positive(p.resolution_m)) return "resolution_m must be > 0";
+  const double dx = p.x_max_m - p.x_min_m;
+  const double dy = p.y_max_m - p.y_min_m;
+  const double v = grid_vertices(2 * (dx + dy), p.height_m, p.resolution_m) + grid_vertices(dx, dy, p.resolution_m) +
+                   grid_vertices(dx + 2 * p.ground_margin_m, dy + 2 * p.ground_margin_m, std::max(p.resolution_m, 20.0));
+  if (!(v <= kMaxSceneVertices)) return "resolution_m is too fine for the building's size (more than 4 million vertices)";
+  return {};
+}
 
 TriangleMesh make_plane_wall(const PlaneWallParams& p) {
   TriangleMesh mesh;
+  if (!validate_plane_wall(p).empty()) return mesh;
   const double x0 = -0.5 * p.width_m;
   const double x1 = 0.5 * p.width_m;
   const Eigen::Vector3d up(0.0, 0.0, p.height_m);
@@ -57,6 +93,7 @@ TriangleMesh make_plane_wall(const PlaneWallParams& p) {
 
 TriangleMesh make_building(const BuildingParams& p) {
   TriangleMesh mesh;
+  if (!validate_building(p).empty()) return mesh;
   const double r = p.resolution_m;
   const Eigen::Vector3d up(0.0, 0.0, p.height_m);
   const double dx = p.x_max_m - p.x_min_m;

@@ -52,8 +52,12 @@ double recession_m(const Recession& r, const PitWallParams& p, double s_m, doubl
 /// (0, 90), non-positive sizes): check with validate_pit_wall first to get the reason.
 TriangleMesh make_pit_wall(const PitWallParams& p, const Recession* recession = nullptr);
 
-/// Why `p` cannot make a wall, or empty when it can.
+/// Why `p` cannot make a wall, or empty when it can (also refuses meshes over kMaxSceneVertices).
 std::string validate_pit_wall(const PitWallParams& p);
+
+/// Generated scenes larger than this are refused rather than allocated (a typo in a resolution
+/// must not exhaust memory): 4 million vertices, about 100 MB of mesh and BVH.
+inline constexpr double kMaxSceneVertices = 4.0e6;
 
 /// Map position of wall coordinates (s, u, z), before roughness and recession. O(1).
 Eigen::Vector3d pit_wall_point(const PitWallParams& p, double s_m, double u_m, double z_m);
@@ -75,6 +79,9 @@ struct PlaneWallParams {
   double gap_centre_x_m = 0.0;
   double resolution_m = 10.0;   // wall split into cells this size (keeps triangles small)
 };
+/// Why `p` cannot make a wall (non-positive sizes, gap outside the wall, too many vertices), or empty.
+std::string validate_plane_wall(const PlaneWallParams& p);
+/// Empty mesh when validate_plane_wall refuses `p`.
 TriangleMesh make_plane_wall(const PlaneWallParams& p);
 
 /// A box building standing on the ground: footprint [x_min, x_max] x [y_min, y_max], walls up to
@@ -87,6 +94,9 @@ struct BuildingParams {
   double ground_margin_m = 80.0;
   double resolution_m = 10.0;
 };
+/// Why `p` cannot make a building (empty footprint, non-positive sizes, too many vertices), or empty.
+std::string validate_building(const BuildingParams& p);
+/// Empty mesh when validate_building refuses `p`.
 TriangleMesh make_building(const BuildingParams& p);
 
 }  // namespace saflip::sim
