@@ -17,3 +17,23 @@ if(TARGET saflip_cli)
   add_test(NAME saflip_can_cli_exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:saflip_cli>)
   set_tests_properties(saflip_can_cli_exit_codes PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# libFuzzer target for the DroneCAN receive path (ci preset). The codec's sources are compiled
+# into the fuzzer so that they carry libFuzzer's coverage instrumentation; 20 s per CI run.
+if(SAFLIP_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  get_target_property(dronecan_sources saflip_drivers_dronecan SOURCES)
+  get_target_property(dronecan_dir saflip_drivers_dronecan SOURCE_DIR)
+  list(TRANSFORM dronecan_sources PREPEND ${dronecan_dir}/)
+  add_executable(fuzz_dronecan fuzz_dronecan.cpp ${dronecan_sources})
+  # Only the hal CAN header is needed: the codec calls nothing in saflip_core.
+  target_include_directories(fuzz_dronecan PRIVATE ${dronecan_dir}/include
+                                                   $<TARGET_PROPERTY:saflip_hal,INTERFACE_INCLUDE_DIRECTORIES>)
+  saflip_target_defaults(fuzz_dronecan)
+  target_compile_options(fuzz_dronecan PRIVATE -fsanitize=fuzzer -fno-exceptions -fno-rtti)
+  target_link_options(fuzz_dronecan PRIVATE -fsanitize=fuzzer)
+  set(fuzz_work ${CMAKE_CURRENT_BINARY_DIR}/corpus_dronecan)
+  file(MAKE_DIRECTORY ${fuzz_work})
+  add_test(NAME fuzz_dronecan COMMAND fuzz_dronecan -max_total_time=20 -timeout=10 -rss_limit_mb=2048
+                                      -print_final_stats=1 ${fuzz_work})
+  set_tests_properties(fuzz_dronecan PROPERTIES LABELS fuzz TIMEOUT 90)
+endif()
