@@ -2,7 +2,9 @@
 # HIL scenario 1: `saflip can sim-imu` on vcan -> saflip's DroneCAN IMU source (hil_imu_probe).
 #   a) clean bus: every sample at the right rate with the profile's values, nothing lost;
 #   b) 10 % frame drop: lost transfers counted, the rate reflects the loss, nothing crashes;
-#   then in both runs the device stops and staleness is reported within the limit.
+#   then in both runs the device stops and staleness is reported within the limit;
+#   c) corrupted and reordered frames, watched by `saflip can dump`: bad CRCs and broken sequences
+#      are counted by reason, every delivered transfer is whole, nothing crashes.
 # Usage: imu_sim_to_source.sh SAFLIP PROBE PROFILE
 set -u
 saflip=$1 probe=$2 profile=$3
@@ -40,4 +42,33 @@ run() {  # run NAME DROP: up to 3 attempts, retrying only when the device skippe
 }
 run clean 0
 run drop10 0.1
+
+# c) corrupt + reorder
+"$saflip" can dump --iface "$HIL_IFACE" --json --stop-after 4 >"$HIL_WORK/faults.jsonl" 2>"$HIL_WORK/faults-dump.log" &
+dump=$!
+i=0
+until grep -q listening "$HIL_WORK/faults-dump.log" 2>/dev/null || [ $i -gt 100 ]; do i=$((i + 1)); sleep 0.05; done
+"$saflip" can sim-imu --iface "$HIL_IFACE" --node 10 --rate 100 --corrupt 0.05 --reorder 0.05 --seed 3 \
+  --stop-after 2 2>"$HIL_WORK/sim-faults.log"
+sim_rc=$?
+wait "$dump"
+dump_rc=$?
+echo "[faults] sim-imu (exit $sim_rc): $(cat "$HIL_WORK/sim-faults.log")"
+echo "[faults] dump (exit $dump_rc): $(tail -n 1 "$HIL_WORK/faults-dump.log")"
+python3 - "$HIL_WORK/faults.jsonl" "$HIL_WORK/faults-dump.log" <<'PY' || rc=1
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+summary = json.loads(open(sys.argv[2]).read().strip().splitlines()[-1])["summary"]
+d = summary["dropped"]
+imu = [l for l in lines if l["type"] == "uavcan.equipment.ahrs.RawIMU"]
+checks = {
+    "bad_crc_counted": d["bad_crc"] > 0,
+    "broken_sequences_counted": d["wrong_toggle"] + d["missing_start"] + d["abandoned"] > 0,
+    "whole_transfers_delivered": len(imu) > 50 and all(l["source_node_id"] == 10 for l in lines),
+    "delivered_plus_dropped_accounted": summary["transfers"] == len(lines) + d["decode_failed"],
+}
+print("[faults]", json.dumps(checks), "delivered", len(imu), "RawIMU")
+sys.exit(0 if all(checks.values()) else 1)
+PY
+[ "$sim_rc" -eq 0 ] && [ "$dump_rc" -eq 0 ] || rc=1
 exit $rc
