@@ -1,11 +1,16 @@
-# Simulator libraries (DESIGN 7): world, vehicle, scoring, log, report.
-saflip_add_test(NAME test_sim_world
-  SOURCES test_world_scenes.cpp test_world_queries.cpp test_world_mesh_io.cpp
-  LIBS saflip_sim_world saflip_sim_common saflip_test_support)
-saflip_add_test(NAME test_sim_scoring
-  SOURCES test_scoring_geometry.cpp test_scoring_metrics.cpp
-  LIBS saflip_sim_scoring saflip_sim_world)
-saflip_add_test(NAME test_sim_log SOURCES test_log.cpp LIBS saflip_sim_log)
+# Simulator libraries (DESIGN 7): world, vehicle, scoring, log, report, and the scripted
+# end-to-end flight. One executable, so a sanitizer build links once, not six times.
+saflip_add_test(NAME test_sim
+  SOURCES
+    test_world_scenes.cpp test_world_queries.cpp test_world_mesh_io.cpp
+    test_scoring_geometry.cpp test_scoring_metrics.cpp
+    test_log.cpp
+    test_vehicle.cpp
+    test_report.cpp
+    test_pipeline.cpp
+  LIBS saflip_sim_report saflip_sim_log saflip_sim_vehicle saflip_sim_scoring saflip_sim_world saflip_sim_common
+       saflip_test_support)
+target_compile_definitions(test_sim PRIVATE SAFLIP_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 
 # The MCAP read-back test runs the official reader, @mcap/core, on Node.js. The fixture installs
 # it from the npm registry into the build tree at test time (pinned by package-lock.json), so a
