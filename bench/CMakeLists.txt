@@ -21,6 +21,8 @@ if(SAFLIP_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke.json -P ${CMAKE_CURRENT_SOURCE_DIR}/json_smoke.cmake)
   set_tests_properties(bench_json_smoke PROPERTIES LABELS "unit;bench" TIMEOUT 300)
 endif()
+# BM_PlannerCycle/<points>/<N> and BM_PlannerCycleNanoflann/<points>/<N>: the whole planner cycle.
+target_sources(saflip_bench PRIVATE planner_bench.cpp)
 # BM_World*: simulator ground truth - batched vs single ray casts, nearest point, scoring queries.
 target_sources(saflip_bench PRIVATE world_bench.cpp)
 target_link_libraries(saflip_bench PRIVATE saflip_sim_scoring saflip_sim_world)
