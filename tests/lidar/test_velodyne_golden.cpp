@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "capture.hpp"
@@ -204,6 +205,7 @@ TEST(VelodyneGolden, GivenEinrideRecording_WhenAssembled_ThenTwelveCompleteScans
 TEST(VelodyneGolden, GivenRustPcapWithOldFirmware_WhenDecodedAsVlp16_ThenProduct0x21AcceptedAndPositionsRead) {
   const CaptureRun run = run_pcap("velodyne/rust-lidar-utils-velodyne_vlp16.pcap", v::Model::kVlp16);
   EXPECT_EQ(run.counters.packets_decoded, 84U);
+  EXPECT_EQ(run.counters.lost_packets, 0U);
   EXPECT_EQ(run.counters.dropped(LidarDrop::kWrongModel), 0U);
   ASSERT_EQ(run.positions.size(), 16U);
   EXPECT_EQ(run.positions[0].timestamp_us, 332921185U);
@@ -221,6 +223,7 @@ TEST(VelodyneGolden, GivenRustPcapWithOldFirmware_WhenDecodedAsVlp16_ThenProduct
 TEST(VelodyneGolden, GivenVeloviewPcap_WhenAssembled_ThenFiftyCompleteScansAt1200Rpm) {
   const CaptureRun run = run_pcap("velodyne/veloview-vlp-16-test-90deg-1-50-frames.pcap", v::Model::kVlp16);
   EXPECT_EQ(run.counters.packets_decoded, 1902U);
+  EXPECT_EQ(run.counters.lost_packets, 0U);  // every timestamp step is 1327 or 1328 us
   EXPECT_EQ(run.positions.size(), 367U);
   EXPECT_NEAR(run.mean_rpm, 1200.0, 6.0);
   EXPECT_EQ(count_complete(run), 50U);
@@ -252,4 +255,34 @@ TEST(VelodyneGolden, GivenVli16Clone_WhenDecodedAsVlp16_ThenRejectedAsWrongSize)
   EXPECT_EQ(run.counters.packets_decoded, 0U);
   EXPECT_EQ(run.counters.dropped(LidarDrop::kWrongSize), 1U);
   EXPECT_TRUE(run.scans.empty());
+}
+
+TEST(VelodyneGolden, GivenVeloviewCalibration_WhenCompared_ThenOurVlp16TableAndDistanceUnitMatchIt) {
+  const auto bytes = load(lidar_data("velodyne/veloview-VLP-16.xml"));
+  const std::string xml(bytes.begin(), bytes.end());
+  // Values of <tag>...</tag> in file order (the file lists 64 slots; the VLP-16 uses the first 16).
+  auto values = [&xml](const std::string& tag) {
+    std::vector<double> out;
+    const std::string open = "<" + tag + ">";
+    for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
+      out.push_back(std::stod(xml.substr(at + open.size(), 32)));
+    }
+    return out;
+  };
+  const auto vert = values("vertCorrection_");
+  ASSERT_GE(vert.size(), 16U);
+  const auto& info = v::model_info(v::Model::kVlp16);
+  for (std::size_t l = 0; l < 16; ++l) {
+    EXPECT_DOUBLE_EQ(vert[l], static_cast<double>(info.vertical_deg[l])) << "laser " << l;
+  }
+  for (const char* tag : {"rotCorrection_", "distCorrection_", "vertOffsetCorrection_", "horizOffsetCorrection_"}) {
+    const auto c = values(tag);
+    ASSERT_GE(c.size(), 16U) << tag;
+    for (std::size_t l = 0; l < 16; ++l) {
+      EXPECT_EQ(c[l], 0.0) << tag << " laser " << l;  // the decoder applies no per-laser offsets
+    }
+  }
+  const auto lsb = values("distLSB_");
+  ASSERT_EQ(lsb.size(), 1U);
+  EXPECT_NEAR(lsb[0] / 100.0, static_cast<double>(v::kDistanceUnitM), 1e-9);  // 0.2 cm = 2 mm
 }
