@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "capture.hpp"
+#include "md5.hpp"
 #include "saflip/ouster/ouster_metadata.hpp"
 #include "saflip/ouster/ouster_scan.hpp"
 
@@ -203,4 +204,63 @@ TEST(OusterGolden, GivenDuplicateIdPcap_WhenRead_ThenOneDatagramReassembledFromT
   EXPECT_EQ(counters.fragment_timeouts, 1U);    // the first copy is 88 s older
   EXPECT_EQ(counters.udp_checksum_errors, 0U);  // the reassembled datagram's checksum verifies
   EXPECT_EQ(counters.reassembled, 1U);
+}
+
+namespace {
+
+// The Ouster SDK's digest of a scan: MD5 of the staggered RANGE image (beam-major, uint32 mm) and
+// of the column TIMESTAMPs (uint64 ns). Rebuilt here from our decoded scan.
+void expect_sdk_digest(const std::string& pcap, const std::string& meta, const std::string& digest) {
+  const o::SensorInfo info = metadata(meta);
+  o::ScanAssembler asm_;
+  const char* what = nullptr;
+  ASSERT_TRUE(asm_.init(info, what));
+  const auto file = load(lidar_data(pcap));
+  bool got = false;
+  saflip::test::for_each_datagram(file, [&](const saflip::drivers::pcap::Datagram& d) {
+    if (d.dst_port == info.udp_port_lidar && asm_.add(d.payload, d.t_ns)) {
+      got = true;
+    }
+  });
+  ASSERT_TRUE(got);
+  const auto& s = asm_.completed();
+  std::vector<std::uint8_t> range_bytes, ts_bytes;
+  for (std::uint32_t b = 0; b < info.pixels_per_column; ++b) {
+    for (std::uint32_t c = 0; c < s.columns(); ++c) {
+      const auto mm =
+          static_cast<std::uint32_t>(std::lround(s.range_m()[s.index(asm_.order().ring_of_beam[b], c)] * 1000.0F));
+      for (int k = 0; k < 4; ++k) {
+        range_bytes.push_back(static_cast<std::uint8_t>(mm >> (8 * k)));
+      }
+    }
+  }
+  for (std::uint32_t c = 0; c < s.columns(); ++c) {
+    const auto ts = static_cast<std::uint64_t>(s.meta.sensor_time_ns) + s.t_offset_ns()[s.index(0, c)];
+    for (int k = 0; k < 8; ++k) {
+      ts_bytes.push_back(static_cast<std::uint8_t>(ts >> (8 * k)));
+    }
+  }
+  const auto dig = load(lidar_data(digest));
+  const std::string text(dig.begin(), dig.end());
+  auto scan_hash = [&text](const std::string& field) {
+    // "scans": [{ ..., "FIELD": "hash", ... }]: the entry after the "scans" key.
+    const std::size_t scans = text.find("\"scans\"");
+    const std::size_t at = text.find("\"" + field + "\"", scans);
+    const std::size_t q = text.find('"', text.find(':', at) + 1);
+    return text.substr(q + 1, 32);
+  };
+  EXPECT_EQ(saflip::test::md5_hex(range_bytes), scan_hash("RANGE"));
+  EXPECT_EQ(saflip::test::md5_hex(ts_bytes), scan_hash("TIMESTAMP"));
+}
+
+}  // namespace
+
+TEST(OusterGolden, GivenOs1_32Capture_WhenDecoded_ThenRangesAndTimestampsMatchTheSdkDigestBitForBit) {
+  expect_sdk_digest("ouster/OS-1-32-G_v2.1.1_1024x10.pcap", "ouster/OS-1-32-G_v2.1.1_1024x10.json",
+                    "ouster/OS-1-32-G_v2.1.1_1024x10_digest.json");
+}
+
+TEST(OusterGolden, GivenOs2_128Rng19Capture_WhenDecoded_ThenRangesAndTimestampsMatchTheSdkDigestBitForBit) {
+  expect_sdk_digest("ouster/OS-2-128-U1_v2.3.0_1024x10.pcap", "ouster/OS-2-128-U1_v2.3.0_1024x10.json",
+                    "ouster/OS-2-128-U1_v2.3.0_1024x10_digest.json");
 }
