@@ -4,14 +4,12 @@
 
 namespace saflip::core {
 
-StepStatus plan_horizon(const NearestSource& surface, const ViewPose& start, const SignRule& rule,
-                        const ViewParams& params, Horizon& out) {
+namespace {
+
+StepStatus plan_steps(const NearestSource& surface, ViewPose from, const Eigen::Vector3d* prev_nu_y,
+                      const SignRule& rule, const ViewParams& params, Horizon& out) {
   const std::uint32_t n = std::min(params.horizon, kMaxHorizon);
-  out.size = 0;
-  out.status = StepStatus::kOk;
-  ViewPose from = start;
-  const Eigen::Vector3d* prev_nu_y = nullptr;
-  for (std::uint32_t k = 0; k < n; ++k) {
+  for (std::uint32_t k = out.size; k < n; ++k) {
     ViewStep& step = out.steps[k];
     step = view_step(surface, from, prev_nu_y, rule, params);
     if (step.status != StepStatus::kOk) {
@@ -23,6 +21,24 @@ StepStatus plan_horizon(const NearestSource& surface, const ViewPose& start, con
     prev_nu_y = &step.frame.nu_y;
   }
   return out.status;
+}
+
+}  // namespace
+
+StepStatus plan_horizon(const NearestSource& surface, const ViewPose& start, const SignRule& rule,
+                        const ViewParams& params, Horizon& out) {
+  out.size = 0;
+  out.status = StepStatus::kOk;
+  return plan_steps(surface, start, nullptr, rule, params, out);
+}
+
+StepStatus extend_horizon(const NearestSource& surface, const SignRule& rule, const ViewParams& params,
+                          Horizon& out) {
+  if (out.size == 0 || out.status != StepStatus::kOk) {
+    return out.status;
+  }
+  const ViewStep& last = out.steps[out.size - 1];
+  return plan_steps(surface, last.ref, &last.frame.nu_y, rule, params, out);
 }
 
 }  // namespace saflip::core

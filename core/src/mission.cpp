@@ -161,14 +161,25 @@ void Mission::plan_straight(const ViewPose& from, const Eigen::Vector3d& target,
   horizon_.size = 0;
 }
 
+void Mission::publish_horizon(std::int64_t t_ns) {
+  note_sweep(horizon_.steps[0].decision.signs, t_ns);
+  for (std::uint32_t k = 0; k < horizon_.size; ++k) {
+    out_.references[k] = horizon_.steps[k].ref;
+  }
+  out_.reference_count = horizon_.size;
+}
+
 Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const NearestSource& surface) {
   SignRule rule;
+  // The first step is also the horizon's first: it is planned once and the horizon extended.
+  ViewStep& first = horizon_.steps[0];
   // Each pass either breaks or advances the landmark, so the loop ends within count + 1 passes.
   for (std::uint32_t pass = 0; pass <= route_.count; ++pass) {
     rule = SignRule::toward(route_.waypoints_map_m[landmark_], params_.mission.locality_radius_m);
-    const ViewStep first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
+    first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
     out_.surface = first.status;
     if (first.status != StepStatus::kOk) {
+      horizon_.size = 0;
       return Attempt{false, EventReason::kNoSurface};
     }
     if (!first.decision.reached) {
@@ -187,16 +198,10 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
       return Attempt{true, EventReason::kNoSurface};
     }
   }
-  plan_horizon(surface, in.vehicle, rule, params_.view, horizon_);
-  if (horizon_.size == 0) {
-    out_.surface = horizon_.status;
-    return Attempt{false, EventReason::kNoSurface};
-  }
-  note_sweep(horizon_.steps[0].decision.signs, in.t_ns);
-  for (std::uint32_t k = 0; k < horizon_.size; ++k) {
-    out_.references[k] = horizon_.steps[k].ref;
-  }
-  out_.reference_count = horizon_.size;
+  horizon_.size = 1;
+  horizon_.status = StepStatus::kOk;
+  extend_horizon(surface, rule, params_.view, horizon_);
+  publish_horizon(in.t_ns);
   return Attempt{true, EventReason::kNoSurface};
 }
 
@@ -210,18 +215,15 @@ Mission::Attempt Mission::plan_return(const MissionInput& in, const NearestSourc
   }
   if (!return_direct_) {
     const SignRule rule = SignRule::toward(home, params_.mission.locality_radius_m);
-    const ViewStep first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
+    ViewStep& first = horizon_.steps[0];
+    first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
     out_.surface = first.status;
     if (first.status == StepStatus::kOk && !first.decision.reached) {
-      plan_horizon(surface, in.vehicle, rule, params_.view, horizon_);
-      if (horizon_.size > 0) {
-        note_sweep(horizon_.steps[0].decision.signs, in.t_ns);
-        for (std::uint32_t k = 0; k < horizon_.size; ++k) {
-          out_.references[k] = horizon_.steps[k].ref;
-        }
-        out_.reference_count = horizon_.size;
-        return Attempt{true, EventReason::kNoSurface};
-      }
+      horizon_.size = 1;
+      horizon_.status = StepStatus::kOk;
+      extend_horizon(surface, rule, params_.view, horizon_);
+      publish_horizon(in.t_ns);
+      return Attempt{true, EventReason::kNoSurface};
     }
     if (first.status == StepStatus::kOk) {
       return_direct_ = true;

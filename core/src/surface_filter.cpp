@@ -28,7 +28,7 @@ struct Block {
 
 // The surface-of-interest tests (DESIGN 4.3), SoA and branch-free so the compiler vectorises the
 // loop. Same tests as SurfaceFilter::keep; a NaN coordinate fails every comparison.
-void filter_block(Block& b, std::uint32_t n, const BlockConstants& k) {
+inline void filter_block_body(Block& b, std::uint32_t n, const BlockConstants& k) {
   const SurfaceFilter& f = k.f;
   const std::uint32_t keep_all = f.keep_all ? 1U : 0U;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -51,6 +51,36 @@ void filter_block(Block& b, std::uint32_t n, const BlockConstants& k) {
     b.finite[i] = is_finite;
     b.keep[i] = 0U - keep;
   }
+}
+
+// The same loop compiled twice: for the baseline x86-64 (SSE2) and for AVX2, picked at run time
+// (the NUC has AVX2; the build targets the baseline). Without contraction (-std=c++20 keeps
+// -ffp-contract=off) both give identical results.
+void filter_block_generic(Block& b, std::uint32_t n, const BlockConstants& k) { filter_block_body(b, n, k); }
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SAFLIP_FILTER_AVX2 1
+__attribute__((target("avx2"))) void filter_block_avx2(Block& b, std::uint32_t n, const BlockConstants& k) {
+  filter_block_body(b, n, k);
+}
+#endif
+
+bool cpu_has_avx2() {
+#ifdef SAFLIP_FILTER_AVX2
+  return __builtin_cpu_supports("avx2") != 0;
+#else
+  return false;
+#endif
+}
+
+void filter_block(Block& b, std::uint32_t n, const BlockConstants& k, bool avx2) {
+#ifdef SAFLIP_FILTER_AVX2
+  if (avx2) {
+    filter_block_avx2(b, n, k);
+    return;
+  }
+#endif
+  (void)avx2;
+  filter_block_generic(b, n, k);
 }
 
 }  // namespace
@@ -100,6 +130,7 @@ bool ScanProcessor::init(std::uint32_t max_points) {
     return false;
   }
   capacity_ = max_points;
+  avx2_ = cpu_has_avx2();
   size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = 0;
   return true;
 }
@@ -150,7 +181,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
         b.sy[i] = src[r0 + i].y();
         b.sz[i] = src[r0 + i].z();
       }
-      filter_block(b, m, k);
+      filter_block(b, m, k, avx2_);
       std::uint32_t block_kept = 0;
       for (std::uint32_t i = 0; i < m; ++i) {
         block_kept += b.keep[i] & 1U;

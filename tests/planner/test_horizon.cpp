@@ -138,3 +138,33 @@ TEST(Horizon, GivenLandmarkRule_WhenTheHorizonReachesTheLandmark_ThenLaterStepsH
 
 }  // namespace
 }  // namespace saflip
+
+namespace saflip {
+namespace {
+
+TEST(Horizon, GivenAPlannedFirstStep_WhenExtending_ThenTheSameHorizonAsPlanningAllAtOnce) {
+  core::ViewParams p;
+  p.horizon = 7;
+  const core::ViewPose start{Eigen::Vector3d(-5.0, 0.0, 0.0), 0.0};
+  const auto rule = core::SignRule::fixed_signs(1, 1);
+  core::Horizon whole;
+  ASSERT_EQ(core::plan_horizon(long_wall().source(), start, rule, p, whole), core::StepStatus::kOk);
+  core::Horizon pieces;
+  pieces.steps[0] = core::view_step(long_wall().source(), start, nullptr, rule, p);
+  pieces.size = 1;
+  pieces.status = core::StepStatus::kOk;
+  ASSERT_EQ(core::extend_horizon(long_wall().source(), rule, p, pieces), core::StepStatus::kOk);
+  ASSERT_EQ(pieces.size, whole.size);
+  for (std::uint32_t k = 0; k < whole.size; ++k) {
+    EXPECT_EQ(pieces.steps[k].ref.p_map_m, whole.steps[k].ref.p_map_m) << k;
+    EXPECT_EQ(pieces.steps[k].ref.yaw_rad, whole.steps[k].ref.yaw_rad) << k;
+  }
+  core::Horizon empty;
+  empty.size = 0;
+  empty.status = core::StepStatus::kNoSurface;
+  EXPECT_EQ(core::extend_horizon(long_wall().source(), rule, p, empty), core::StepStatus::kNoSurface);
+  EXPECT_EQ(empty.size, 0U);
+}
+
+}  // namespace
+}  // namespace saflip

@@ -114,6 +114,7 @@ class Mission {
   Attempt plan_toward_landmark(const MissionInput& in, const NearestSource& surface);
   Attempt plan_return(const MissionInput& in, const NearestSource& surface);
   void plan_straight(const ViewPose& from, const Eigen::Vector3d& target, double yaw_rad);
+  void publish_horizon(std::int64_t t_ns);
   void hold_here(const ViewPose& pose);
   void enter_hold(const MissionInput& in, EventReason reason);
   void transition(MissionState to, EventReason reason, std::int64_t t_ns);
