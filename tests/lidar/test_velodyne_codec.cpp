@@ -242,6 +242,26 @@ TEST(VelodyneCodec, GivenALostPacket_WhenAssembled_ThenItsColumnsAreInvalidAndCo
   expect_ranges(scan, std::vector<float>(s.first.begin() + 144 * 16, s.first.end()), 144, 96);
 }
 
+TEST(VelodyneCodec, GivenAStoppedRotor_WhenColumnsOutgrowTheBuffer_ThenPartialScansAreEmittedAndCounted) {
+  const v::EncoderConfig cfg{v::Model::kVlp16, v::ReturnMode::kStrongest, 0.0, 0x22};  // azimuth never moves
+  const Stream s = make_stream(cfg, 400, 9000.0);
+  v::ScanAssembler a;
+  ASSERT_TRUE(a.init({v::Model::kVlp16}));
+  const Collected c = assemble(a, s.packets, v::Model::kVlp16);
+  ASSERT_GE(c.scans.size(), 3U);  // 400 x 24 columns against a buffer of one 300 rpm turn
+  for (const auto& scan : c.scans) {
+    EXPECT_FALSE(scan.meta.complete);
+    EXPECT_LE(scan.columns(), a.max_columns());
+  }
+  EXPECT_EQ(c.scans[0].columns(), a.max_columns());
+  EXPECT_EQ(a.counters().dropped(LidarDrop::kColumnOverflow), c.scans.size() - 1);
+  std::size_t total = 0;
+  for (const auto& scan : c.scans) {
+    total += scan.columns();
+  }
+  EXPECT_EQ(total, 400U * 24U);  // nothing dropped, only cut
+}
+
 TEST(VelodyneCodec, GivenRepeatedOrOlderPackets_WhenAdded_ThenTheyAreDroppedAsOutOfOrder) {
   const v::EncoderConfig cfg{v::Model::kVlp16, v::ReturnMode::kStrongest, 600.0, 0x22};
   const Stream s = make_stream(cfg, 3, 1000.0);

@@ -193,10 +193,20 @@ bool ScanAssembler::add(const Packet& pkt, std::int64_t t_recv_ns) {
         ++scan_packets_;
       }
       prev_column_az_ = az_col;
-      const std::int64_t col = s->append_invalid_columns(1);
+      std::int64_t col = s->append_invalid_columns(1);
       if (col < 0) {
+        // More columns than a revolution at min_rpm: the sensor slowed or stopped. Emit what we
+        // have as partial rather than growing without end; one finished scan per packet at most.
         counters_.count(hal::LidarDrop::kColumnOverflow);
-        continue;
+        if (finished) {
+          return finished;
+        }
+        finish_scan(false);
+        finished = true;
+        begin_scan(false, t_recv_ns, pkt.timestamp_us, col_offset_ns);
+        s = &scans_[cur_];
+        ++scan_packets_;
+        col = s->append_invalid_columns(1);
       }
       const std::size_t base = static_cast<std::size_t>(col) * kLasers;
       for (std::uint32_t l = 0; l < kLasers; ++l) {

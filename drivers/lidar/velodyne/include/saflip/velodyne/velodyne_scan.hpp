@@ -11,7 +11,8 @@
 // Lost packets are inferred from the timestamp step (one packet = 12 x 110.592 us single, half
 // that dual); each lost packet leaves its columns invalid (NaN) and is counted. A scan is complete
 // when it began at a wrap, ended at a wrap and lost nothing; the first scan after start-up, a scan
-// cut by a time jump and one flushed at the end of a capture are partial.
+// cut by a time jump, one that outgrew the buffer (the sensor slowed below min_rpm or stopped:
+// counted kColumnOverflow) and one flushed at the end of a capture are partial.
 //
 // Points: ROS / REP-103 sensor frame, x toward azimuth 0, y left, z up; the azimuth runs
 // clockwise seen from above: x = r cos(w) cos(a), y = -r cos(w) sin(a), z = r sin(w) (DESIGN 5).
