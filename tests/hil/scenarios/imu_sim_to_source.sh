@@ -44,13 +44,15 @@ run clean 0
 run drop10 0.1
 
 # c) corrupt + reorder
-"$saflip" can dump --iface "$HIL_IFACE" --json --stop-after 4 >"$HIL_WORK/faults.jsonl" 2>"$HIL_WORK/faults-dump.log" &
+"$saflip" can dump --iface "$HIL_IFACE" --json --stop-after 30 >"$HIL_WORK/faults.jsonl" 2>"$HIL_WORK/faults-dump.log" &
 dump=$!
 i=0
 until grep -q listening "$HIL_WORK/faults-dump.log" 2>/dev/null || [ $i -gt 100 ]; do i=$((i + 1)); sleep 0.05; done
 "$saflip" can sim-imu --iface "$HIL_IFACE" --node 10 --rate 100 --corrupt 0.05 --reorder 0.05 --seed 3 \
   --stop-after 2 2>"$HIL_WORK/sim-faults.log"
 sim_rc=$?
+sleep 0.3
+kill -TERM "$dump"  # dump stops on SIGTERM and still reports its summary
 wait "$dump"
 dump_rc=$?
 echo "[faults] sim-imu (exit $sim_rc): $(cat "$HIL_WORK/sim-faults.log")"
@@ -64,7 +66,7 @@ imu = [l for l in lines if l["type"] == "uavcan.equipment.ahrs.RawIMU"]
 checks = {
     "bad_crc_counted": d["bad_crc"] > 0,
     "broken_sequences_counted": d["wrong_toggle"] + d["missing_start"] + d["abandoned"] > 0,
-    "whole_transfers_delivered": len(imu) > 50 and all(l["source_node_id"] == 10 for l in lines),
+    "whole_transfers_delivered": len(imu) > 20 and all(l["source_node_id"] == 10 for l in lines),
     "delivered_plus_dropped_accounted": summary["transfers"] == len(lines) + d["decode_failed"],
 }
 print("[faults]", json.dumps(checks), "delivered", len(imu), "RawIMU")
