@@ -11,6 +11,7 @@ add_subdirectory(scoring)
 add_subdirectory(log)
 add_subdirectory(vehicle)
 add_subdirectory(report)
+add_subdirectory(run)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
 # tool/main.cpp; add its source and libraries below.
@@ -29,3 +30,6 @@ target_link_libraries(saflip_cli PRIVATE saflip_drivers_velodyne saflip_drivers_
 # saflip plan: offline what-if planning on a recorded cloud (planner core, YAML parameters, cloud readers).
 target_sources(saflip_cli PRIVATE tool/cmd_plan.cpp tool/plan_offline.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_core saflip_config saflip_sim_io nlohmann_json::nlohmann_json)
+# saflip sim run: the main job - fly, score and report a simulated mission.
+target_sources(saflip_cli PRIVATE tool/cmd_sim.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_sim_run)

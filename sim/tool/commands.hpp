@@ -11,6 +11,7 @@ namespace saflip::tool {
 inline constexpr int kExitBadInput = 2;
 
 void add_version_command(CLI::App& app, int& exit_code);
+void add_sim_command(CLI::App& app, int& exit_code);
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_lidar_command(CLI::App& app, int& exit_code);
 void add_can_command(CLI::App& app, int& exit_code);

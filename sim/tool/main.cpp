@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   // Sub-commands, one line each.
   saflip::tool::add_version_command(app, exit_code);
+  saflip::tool::add_sim_command(app, exit_code);
   saflip::tool::add_plan_command(app, exit_code);
   saflip::tool::add_lidar_command(app, exit_code);
   saflip::tool::add_can_command(app, exit_code);

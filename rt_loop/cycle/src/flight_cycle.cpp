@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace saflip::rt {
 namespace {
@@ -25,7 +26,7 @@ bool FlightCycle::init(const CycleConfig& cfg, const core::PlannerParams& params
   io_ = io;
   const std::uint32_t rings = io.lidar->rings();
   const std::uint32_t columns = io.lidar->max_columns();
-  if (rings == 0 || columns == 0 || !scan_.init(rings, columns)) {
+  if (rings == 0 || columns == 0 || !scans_[0].init(rings, columns) || !scans_[1].init(rings, columns)) {
     return false;
   }
   planner_ = std::make_unique<core::Planner>();
@@ -52,11 +53,14 @@ void FlightCycle::abort(std::int64_t now_ns) {
 }
 
 void FlightCycle::plan_on_scan(const core::MissionInput& in) {
+  std::swap(incoming_, planned_);
+  T_map_sensor_planned_ = T_map_sensor_scan_;
+  const hal::LidarScan& scan = scans_[planned_];
   core::ScanView view;
-  view.points_sensor = scan_.xyz_m();
-  view.rings = scan_.rings();
-  view.columns = scan_.columns();
-  view.T_map_sensor = T_map_sensor_scan_;
+  view.points_sensor = scan.xyz_m();
+  view.rings = scan.rings();
+  view.columns = scan.columns();
+  view.T_map_sensor = T_map_sensor_planned_;
   const core::MissionOutput& out = planner_->cycle(view, in);
   scan_pending_ = false;
   frame_.planned = true;
@@ -67,7 +71,8 @@ void FlightCycle::update_on_last_scan(const core::MissionInput& in) {
   // The planner's indexes still describe its last scan: the mission can hold, resume or time
   // out on them without waiting for the next one.
   const core::OrganisedSource surface(planner_->surface_index(), planner_->scan().surface_map());
-  const core::OrganisedSource all(planner_->all_index(), planner_->scan().all_map());
+  const core::OrganisedSource all_sensor(planner_->all_index(), scans_[planned_].xyz_m());
+  const core::SensorFrameSource all(all_sensor, T_map_sensor_planned_);
   publish(in.t_ns, planner_->mission().update(in, surface, all));
 }
 
@@ -117,10 +122,11 @@ void FlightCycle::step(std::int64_t now_ns) {
     have_pose_ = true;
     times_.pose_t_ns = pe.t_ns;
   }
-  if (io_.lidar->poll(scan_) == hal::LidarPoll::kScan && scan_.size() > 0) {
+  hal::LidarScan& incoming = scans_[incoming_];
+  if (io_.lidar->poll(incoming) == hal::LidarPoll::kScan && incoming.size() > 0) {
     have_scan_ = true;
     scan_pending_ = true;
-    times_.lidar_t_ns = scan_.meta.t_ns;
+    times_.lidar_t_ns = incoming.meta.t_ns;
     // The scan is placed with the pose at its arrival; per-point motion during the sweep is
     // not compensated (the vehicle moves centimetres in a 0.1 s revolution at inspection speed).
     T_map_sensor_scan_ = pose_.pose.transform() * cfg_.T_base_sensor;
@@ -191,7 +197,7 @@ void FlightCycle::step(std::int64_t now_ns) {
   frame_.have_pose = have_pose_;
   frame_.has_reference = has_reference_;
   frame_.reference = reference_;
-  frame_.scan_sequence = scan_.meta.sequence;
+  frame_.scan_sequence = scans_[planned_].meta.sequence;
   if (io_.telemetry != nullptr) {
     io_.telemetry->try_push(frame_);
   }

@@ -9,7 +9,7 @@
 //
 // When to plan. A view pose is a place the camera must actually be, so a new horizon is planned
 // when the current reference has been reached (position within reach_position_m, yaw within
-// reach_yaw_rad: the capture tolerance of DESIGN 7.1), when there is none, or when it has not
+// reach_yaw_rad: inside the capture tolerance of DESIGN 7.1), when there is none, or when it has not
 // been reached within replan_timeout_ns (wind, a limit). Replanning on every scan instead would
 // move the first view pose ahead of a vehicle that never arrives. Between plans the mission still
 // runs on the last scan's indexes whenever a sensor goes stale or it is holding, so HOLD, resume
@@ -32,8 +32,10 @@ namespace saflip::rt {
 
 struct CycleConfig {
   core::Transform T_base_sensor = core::Transform::Identity();  // LiDAR extrinsic
-  double reach_position_m = 0.5;
-  double reach_yaw_rad = core::deg_to_rad(5.0);
+  // Tighter than an image's tolerance (0.5 m, 5 deg): the pose estimate is not the truth, and a
+  // reference declared reached at the edge of the tolerance would often be missed in truth.
+  double reach_position_m = 0.25;
+  double reach_yaw_rad = core::deg_to_rad(2.5);
   std::int64_t replan_timeout_ns = 20'000'000'000;
   bool auto_start = true;  // start the mission once a pose and a scan have arrived
 };
@@ -105,7 +107,10 @@ class FlightCycle {
   [[nodiscard]] const core::Planner& planner() const { return *planner_; }
   [[nodiscard]] core::MissionState state() const { return planner_->mission().state(); }
   [[nodiscard]] const TelemetryFrame& last_frame() const { return frame_; }
-  [[nodiscard]] const hal::LidarScan& scan() const { return scan_; }
+  /// The scan the planner last ran on (sensor frame) and where it was taken. Valid until the next
+  /// plan; the planner's clearance index refers to it.
+  [[nodiscard]] const hal::LidarScan& planned_scan() const { return scans_[planned_]; }
+  [[nodiscard]] const core::Transform& planned_T_map_sensor() const { return T_map_sensor_planned_; }
   [[nodiscard]] const Health& health() const { return frame_.health; }
 
  private:
@@ -117,13 +122,18 @@ class FlightCycle {
   CycleConfig cfg_{};
   CycleIo io_{};
   std::unique_ptr<core::Planner> planner_;  // large: on the heap, allocated once
-  hal::LidarScan scan_{};
+  // Two scan buffers: the source fills `incoming_` while the planner's clearance index still
+  // refers to `planned_` (it indexes the sensor-frame points in place); a plan swaps them.
+  std::array<hal::LidarScan, 2> scans_{};
+  std::size_t incoming_ = 0;
+  std::size_t planned_ = 1;
   std::array<hal::ImuSample, 64> imu_batch_{};
   hal::PoseEstimate pose_{};
   bool have_pose_ = false;
   bool have_scan_ = false;
   bool scan_pending_ = false;                                        // a scan arrived that the planner has not used yet
-  core::Transform T_map_sensor_scan_ = core::Transform::Identity();  // pose at the scan's arrival
+  core::Transform T_map_sensor_scan_ = core::Transform::Identity();  // incoming scan, at its arrival
+  core::Transform T_map_sensor_planned_ = core::Transform::Identity();  // the planned scan's
   core::SensorTimes times_{};
   bool has_reference_ = false;
   core::ViewPose reference_{};

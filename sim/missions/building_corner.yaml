@@ -1,0 +1,22 @@
+# ctest scenario: an external 90-degree building corner, as in the paper's outdoor experiment. The
+# planner sweeps the west face, turns the corner with the face, and sweeps the south face.
+version: 1
+name: building_corner
+world:
+  kind: building
+  building: {x_min_m: 0, x_max_m: 40, y_min_m: 0, y_max_m: 40, height_m: 30, ground_margin_m: 80}
+lidar: {model: vlp16, mount_rpy_deg: [0, 10, 0]}
+vehicle:
+  start: [-22, 28, 10, 0]
+  gust_std_mps: 0.3
+filter: {margin_deg: 0}
+geofence: {polygon: [[-70, -70], [100, -70], [100, 100], [-70, 100]], z_min_m: 2, z_max_m: 45}
+waypoints:
+  - [0, 28, 10]
+  - [28, 0, 10]
+roi:
+  polygon: [[-3, -3], [32, -3], [32, 3], [3, 3], [3, 32], [-3, 32]]
+  z_min_m: 3
+  z_max_m: 17
+  kinds: [face]
+sim: {max_duration_s: 900}
