@@ -54,6 +54,18 @@ void BM_WorldCastBatch(benchmark::State& state) {
 }
 BENCHMARK(BM_WorldCastBatch)->Arg(65536)->Unit(benchmark::kMillisecond);
 
+void BM_WorldCastBatchParallel(benchmark::State& state) {
+  const World& w = pit_world();
+  const auto rays = scan_rays(64, static_cast<std::uint32_t>(state.range(0)) / 64);
+  std::vector<saflip::sim::RayHit> hits(rays.size());
+  for (auto _ : state) {
+    w.cast_batch_parallel(rays, hits, static_cast<unsigned>(state.range(1)));
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(rays.size()));
+}
+BENCHMARK(BM_WorldCastBatchParallel)->Args({65536, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_WorldCastSingle(benchmark::State& state) {
   const World& w = pit_world();
   const auto rays = scan_rays(64, static_cast<std::uint32_t>(state.range(0)) / 64);

@@ -3,6 +3,7 @@
 # with Embree 3. Host code: Embree and Assimp stay out of core, hal, drivers and rt_loop.
 find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 saflip_add_library(NAME saflip_sim_world
   SOURCES
     src/mesh.cpp
@@ -12,4 +13,4 @@ saflip_add_library(NAME saflip_sim_world
     src/closest_point.cpp
     src/world.cpp
   DEPENDS Eigen3::Eigen
-  PRIVATE_DEPENDS saflip_sim_common embree assimp::assimp)
+  PRIVATE_DEPENDS saflip_sim_common embree assimp::assimp Threads::Threads)

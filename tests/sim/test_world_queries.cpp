@@ -58,6 +58,20 @@ TEST(WorldQueries, GivenABatchOfRaysWhenCastTogetherThenEachHitEqualsTheSingleCa
   EXPECT_GT(n_miss, 50);
 }
 
+TEST(WorldQueries, GivenABatchSplitOverThreadsThenTheHitsEqualTheSingleThreadedBatch) {
+  const auto w = pit_world();
+  const auto rays = scan_rays(10'007, 9);  // not a multiple of the packet size
+  std::vector<RayHit> one(rays.size()), three(rays.size());
+  ASSERT_TRUE(w->cast_batch(rays, one));
+  ASSERT_TRUE(w->cast_batch_parallel(rays, three, 3));
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(one[i].distance, three[i].distance) << i;
+    ASSERT_EQ(one[i].triangle, three[i].triangle) << i;
+  }
+  std::vector<RayHit> short_hits(rays.size() - 1);
+  EXPECT_FALSE(w->cast_batch_parallel(rays, short_hits, 2));
+}
+
 TEST(WorldQueries, GivenMismatchedSpansWhenCastInABatchThenItIsRefused) {
   const auto w = pit_world();
   const auto rays = scan_rays(4, 1);

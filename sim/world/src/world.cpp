@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 namespace saflip::sim {
@@ -181,6 +182,29 @@ bool World::cast_batch(std::span<const Ray> rays, std::span<RayHit> hits) const 
       }
     }
   }
+  return true;
+}
+
+bool World::cast_batch_parallel(std::span<const Ray> rays, std::span<RayHit> hits, unsigned threads) const {
+  if (rays.size() != hits.size()) return false;
+  constexpr std::size_t kMinRaysToSplit = 4096;
+  if (threads <= 1 || rays.size() < kMinRaysToSplit) return cast_batch(rays, hits);
+  const std::size_t parts = std::min<std::size_t>(threads, rays.size() / (kMinRaysToSplit / 2));
+  // Split on multiples of the packet size so every packet but the last is full.
+  const std::size_t per = (rays.size() / parts + 15) / 16 * 16;
+  std::vector<std::thread> workers;
+  workers.reserve(parts - 1);
+  for (std::size_t k = 1; k < parts; ++k) {
+    const std::size_t begin = std::min(rays.size(), k * per);
+    const std::size_t end = std::min(rays.size(), begin + per);
+    if (begin == end) break;
+    workers.emplace_back([this, rays, hits, begin, end] {
+      cast_batch(rays.subspan(begin, end - begin), hits.subspan(begin, end - begin));
+    });
+  }
+  const std::size_t first = std::min(rays.size(), per);
+  cast_batch(rays.first(first), hits.first(first));
+  for (auto& w : workers) w.join();
   return true;
 }
 

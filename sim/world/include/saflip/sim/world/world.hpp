@@ -57,6 +57,12 @@ class World {
   /// scan's are). O(rays log triangles).
   bool cast_batch(std::span<const Ray> rays, std::span<RayHit> hits) const;
 
+  /// cast_batch split over `threads` threads (the caller's plus threads - 1 started for the
+  /// call) when the batch has at least 4,096 rays: the same hits, sooner on a multi-core host.
+  /// Allocates the threads' stacks (host-side simulation only); with threads <= 1 it is
+  /// cast_batch.
+  bool cast_batch_parallel(std::span<const Ray> rays, std::span<RayHit> hits, unsigned threads) const;
+
   /// True when anything blocks the segment from `from` to `to` (shortened by `margin_m` at the
   /// far end, so a surface point does not block itself). No allocation.
   [[nodiscard]] bool occluded(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double margin_m = 0.05) const;
