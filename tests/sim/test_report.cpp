@@ -106,6 +106,14 @@ TEST(Report, GivenAScoredFlightThenTheHtmlIsSelfContainedWithFourPlotsAndAFootpr
   EXPECT_NE(html.find("W2"), std::string::npos);
 }
 
+TEST(Report, GivenAMissionThatFlewNothingThenTheReportStillRendersEveryPlot) {
+  const std::string html = render_report_html(ReportData{});
+  EXPECT_EQ(count(html, "<svg"), 4U);
+  EXPECT_EQ(count(html, "nan"), 0U);
+  EXPECT_EQ(count(html, "inf"), 0U);
+  EXPECT_EQ(count(html, "<polygon"), 0U);
+}
+
 TEST(Report, GivenAnUnwritablePathThenWritingFailsNamingIt) {
   std::string error;
   EXPECT_FALSE(write_report_html("/nonexistent/dir/report.html", ReportData{}, error));
