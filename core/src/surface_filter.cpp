@@ -9,6 +9,8 @@
 namespace saflip::core {
 namespace {
 
+constexpr std::uint32_t kNanBits = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN());
+
 struct BlockConstants {
   // The filter runs in the sensor frame: distances and angles do not change under a rigid
   // transform, so the vehicle position, the camera heading and `up` are moved into the sensor
@@ -101,26 +103,6 @@ SurfaceFilter SurfaceFilter::from(const FilterParams& f, const ViewParams& v) {
   return s;
 }
 
-SensorFrameSource::SensorFrameSource(const NearestSource& inner_sensor_frame, const Transform& T_map_sensor)
-    : inner_(&inner_sensor_frame),
-      R_map_sensor_(T_map_sensor.linear().cast<float>()),
-      t_map_sensor_(T_map_sensor.translation().cast<float>()) {}
-
-bool SensorFrameSource::nearest(const Eigen::Vector3f& q_map, Eigen::Vector3f& p_map) const {
-  const Eigen::Vector3f q_sensor = R_map_sensor_.transpose() * (q_map - t_map_sensor_);
-  Eigen::Vector3f p_sensor;
-  if (!inner_->nearest(q_sensor, p_sensor)) {
-    return false;
-  }
-  p_map = R_map_sensor_ * p_sensor + t_map_sensor_;
-  return true;
-}
-
-bool SensorFrameSource::any_within(const Eigen::Vector3f& q_map, float radius_m) const {
-  return inner_->any_within(R_map_sensor_.transpose() * (q_map - t_map_sensor_), radius_m);
-}
-
-
 bool ScanProcessor::init(std::uint32_t max_points) {
   if (max_points == 0) {
     return false;
@@ -163,7 +145,6 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
     k.up[i] = up_sensor(i);
   }
   k.f = SurfaceFilter::from(filter, view);
-  const std::uint32_t nan_bits = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN());
 
   Block b;
   std::uint32_t finite = 0;
@@ -193,14 +174,14 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
       if (column_kept == 0 && r0 > 0) {
         // The first kept block of a column that skipped earlier blocks: those rows are NaN.
         for (std::uint32_t i = 0; i < r0; ++i) {
-          dst[i] = Eigen::Vector3f::Constant(std::bit_cast<float>(nan_bits));
+          dst[i] = Eigen::Vector3f::Constant(std::bit_cast<float>(kNanBits));
         }
       }
       for (std::uint32_t i = 0; i < m; ++i) {
         const std::uint32_t keep_bits = b.keep[i];
         const Eigen::Vector3f p = R * src[r0 + i] + t;
-        const auto select = [keep_bits, nan_bits](float v) {
-          return std::bit_cast<float>((std::bit_cast<std::uint32_t>(v) & keep_bits) | (nan_bits & ~keep_bits));
+        const auto select = [keep_bits](float v) {
+          return std::bit_cast<float>((std::bit_cast<std::uint32_t>(v) & keep_bits) | (kNanBits & ~keep_bits));
         };
         dst[r0 + i] = Eigen::Vector3f(select(p.x()), select(p.y()), select(p.z()));
       }

@@ -96,12 +96,26 @@ class ScanProcessor {
 
 /// A point set indexed in the sensor frame, asked in map: queries are moved with T_sensor_map and
 /// answers back with T_map_sensor. Exact up to float rounding of the transform (~1e-6 relative).
-/// No allocation; the cost of the inner source plus two 3x3 transforms.
+/// No allocation; the cost of the inner source plus two 3x3 transforms. Defined inline, like
+/// OrganisedSource, so that code built with RTTI (tests, host tools) finds its type information
+/// although core is built without.
 class SensorFrameSource final : public NearestSource {
  public:
-  SensorFrameSource(const NearestSource& inner_sensor_frame, const Transform& T_map_sensor);
-  bool nearest(const Eigen::Vector3f& q_map, Eigen::Vector3f& p_map) const override;
-  [[nodiscard]] bool any_within(const Eigen::Vector3f& q_map, float radius_m) const override;
+  SensorFrameSource(const NearestSource& inner_sensor_frame, const Transform& T_map_sensor)
+      : inner_(&inner_sensor_frame),
+        R_map_sensor_(T_map_sensor.linear().cast<float>()),
+        t_map_sensor_(T_map_sensor.translation().cast<float>()) {}
+  bool nearest(const Eigen::Vector3f& q_map, Eigen::Vector3f& p_map) const override {
+    Eigen::Vector3f p_sensor;
+    if (!inner_->nearest(R_map_sensor_.transpose() * (q_map - t_map_sensor_), p_sensor)) {
+      return false;
+    }
+    p_map = R_map_sensor_ * p_sensor + t_map_sensor_;
+    return true;
+  }
+  [[nodiscard]] bool any_within(const Eigen::Vector3f& q_map, float radius_m) const override {
+    return inner_->any_within(R_map_sensor_.transpose() * (q_map - t_map_sensor_), radius_m);
+  }
 
  private:
   const NearestSource* inner_;
