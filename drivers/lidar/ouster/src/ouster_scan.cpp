@@ -1,6 +1,7 @@
 #include "saflip/ouster/ouster_scan.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "saflip/lidar/bytes.hpp"
@@ -218,16 +219,25 @@ bool ScanAssembler::add(std::span<const std::uint8_t> payload, std::int64_t t_re
     const float n_mm = n_mm_;
     const Eigen::Vector3f offset = offset_m_[m];
     const Beam* beams = beams_.data();
+    const hal::LidarScan::RawPoints out = s.raw_points();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
     for (std::uint32_t b = 0; b < n; ++b, px += 12) {
       const std::uint32_t mm = lidar::le32(px) & range_mask;
       const Beam& bm = beams[b];
       const std::size_t i = base + bm.ring;
+      out.t_offset_ns[i] = t_off;
       if (mm == 0) {
-        s.set_invalid(i, t_off);
+        out.xyz_m[i] = Eigen::Vector3f(nan, nan, nan);
+        out.range_m[i] = 0.0F;
+        out.intensity[i] = 0;
+        out.valid[i] = 0;
         continue;
       }
       const auto r = static_cast<float>(mm);
-      s.set_point(i, beam_point_m(ce, se, bm.u, bm.v, bm.w, offset, r - n_mm), r * 1e-3F, px[4], t_off);
+      out.xyz_m[i] = beam_point_m(ce, se, bm.u, bm.v, bm.w, offset, r - n_mm);
+      out.range_m[i] = r * 1e-3F;
+      out.intensity[i] = px[4];
+      out.valid[i] = 1;
     }
   }
   if (used) {

@@ -207,6 +207,20 @@ class LidarScan {
     return true;
   }
 
+  /// Raw pointers to every attribute (whole capacity) for a driver's per-point loop: held in
+  /// locals, stores through `valid` (a char type, which may alias anything) do not force the
+  /// compiler to reload the other arrays' addresses after every point. Write points at index().
+  struct RawPoints {
+    Eigen::Vector3f* xyz_m;
+    float* range_m;
+    std::uint16_t* intensity;
+    std::uint32_t* t_offset_ns;
+    std::uint8_t* valid;
+  };
+  [[nodiscard]] RawPoints raw_points() {
+    return {xyz_.data(), range_m_.data(), intensity_.data(), t_offset_ns_.data(), valid_.data()};
+  }
+
   [[nodiscard]] std::uint32_t rings() const { return rings_; }
   [[nodiscard]] std::uint32_t columns() const { return columns_; }
   [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(rings_) * columns_; }
