@@ -2,7 +2,8 @@
 # HIL scenario 1: `saflip can sim-imu` on vcan -> saflip's DroneCAN IMU source (hil_imu_probe).
 #   a) clean bus: every sample at the right rate with the profile's values, nothing lost;
 #   b) 10 % frame drop: lost transfers counted, the rate reflects the loss, nothing crashes;
-#   then in both runs the device stops and staleness is reported within the limit;
+#   then in both runs the device stops and staleness is reported within the limit; saflip's IMU
+#   source publishes its own NodeStatus (seen by candump);
 #   c) corrupted and reordered frames, watched by `saflip can dump`: bad CRCs and broken sequences
 #      are counted by reason, every delivered transfer is whole, nothing crashes.
 # Usage: imu_sim_to_source.sh SAFLIP PROBE PROFILE
@@ -40,7 +41,16 @@ run() {  # run NAME DROP: up to 3 attempts, retrying only when the device skippe
   echo "[$1] FAILED"
   rc=1
 }
+# saflip's own NodeStatus (the probe's IMU source runs as node 100, priority LOW):
+# id 0x18015564, recorded with can-utils' candump and a hardware-style filter.
+candump -L "$HIL_IFACE,18015564:1FFFFFFF" >"$HIL_WORK/own-nodestatus.log" 2>/dev/null &
+cd_pid=$!
 run clean 0
+kill "$cd_pid"
+wait "$cd_pid" 2>/dev/null
+n_own=$(grep -c "18015564#" "$HIL_WORK/own-nodestatus.log")
+echo "[clean] saflip's own NodeStatus frames seen by candump: $n_own"
+[ "$n_own" -ge 2 ] || { echo "[clean] saflip did not publish its NodeStatus"; rc=1; }
 run drop10 0.1
 
 # c) corrupt + reorder
