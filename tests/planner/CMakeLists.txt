@@ -3,6 +3,7 @@
 saflip_add_library(NAME saflip_planner_test_scene SOURCES scene.cpp DEPENDS saflip_core)
 
 saflip_add_test(NAME test_planner_view_step SOURCES test_view_step.cpp LIBS saflip_planner_test_scene)
+saflip_add_test(NAME test_planner_sign_hysteresis SOURCES test_sign_hysteresis.cpp LIBS saflip_core)
 saflip_add_test(NAME test_planner_horizon SOURCES test_horizon.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_surface_filter SOURCES test_surface_filter.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_safety SOURCES test_safety.cpp LIBS saflip_planner_test_scene)
@@ -15,3 +16,22 @@ find_package(nlohmann_json 3 REQUIRED)
 saflip_add_test(NAME test_plan_cli SOURCES test_plan_cli.cpp LIBS saflip_planner_test_clouds nlohmann_json::nlohmann_json)
 target_compile_definitions(test_plan_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
 add_dependencies(test_plan_cli saflip_cli)
+
+# libFuzzer target for the cloud readers (ci preset): their sources are compiled into the fuzzer so
+# that they carry coverage instrumentation; 20 s per CI run from the committed seeds.
+if(SAFLIP_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  get_target_property(cloud_io_sources saflip_sim_io SOURCES)
+  get_target_property(cloud_io_dir saflip_sim_io SOURCE_DIR)
+  list(TRANSFORM cloud_io_sources PREPEND ${cloud_io_dir}/)
+  add_executable(fuzz_point_cloud fuzz_point_cloud.cpp ${cloud_io_sources})
+  target_include_directories(fuzz_point_cloud PRIVATE ${cloud_io_dir}/include)
+  target_link_libraries(fuzz_point_cloud PRIVATE Eigen3::Eigen)
+  saflip_target_defaults(fuzz_point_cloud)
+  target_compile_options(fuzz_point_cloud PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_point_cloud PRIVATE -fsanitize=fuzzer)
+  set(cloud_fuzz_work ${CMAKE_CURRENT_BINARY_DIR}/corpus_point_cloud)
+  file(MAKE_DIRECTORY ${cloud_fuzz_work})
+  add_test(NAME fuzz_point_cloud COMMAND fuzz_point_cloud -max_total_time=20 -timeout=10 -rss_limit_mb=2048
+                                         -print_final_stats=1 ${cloud_fuzz_work} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus)
+  set_tests_properties(fuzz_point_cloud PROPERTIES LABELS fuzz TIMEOUT 90)
+endif()

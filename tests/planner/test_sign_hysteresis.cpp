@@ -1,0 +1,56 @@
+// The landmark sign rule's hysteresis (view_step.hpp SignRule::vertical_phase): once the mission
+// is in a vertical overlap switch, a horizontal offset between half and one step does not send it
+// back to sweeping.
+#include <gtest/gtest.h>
+
+#include "saflip/core/view_step.hpp"
+
+namespace {
+
+using saflip::core::SignRule;
+using saflip::core::SurfaceFrame;
+
+// A wall ahead along +y: nu_y = -x (left of the view), nu_z = up.
+SurfaceFrame wall_frame() {
+  SurfaceFrame f;
+  f.nu_x = Eigen::Vector3d::UnitY();
+  f.nu_y = -Eigen::Vector3d::UnitX();
+  f.nu_z = Eigen::Vector3d::UnitZ();
+  f.d_m = 20.0;
+  return f;
+}
+
+TEST(SignHysteresis, GivenOffsetBetweenHalfAndOneStep_WhenSweeping_ThenHorizontalStep) {
+  SignRule rule = SignRule::toward({-4.0, 20.0, 8.0}, 0.0);  // 4 m along nu_y, 8 m up
+  const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_EQ(d.signs.h, 1);
+  EXPECT_EQ(d.signs.v, 0);
+  EXPECT_FALSE(d.reached);
+}
+
+TEST(SignHysteresis, GivenSameOffset_WhenInVerticalPhase_ThenKeepsClimbing) {
+  SignRule rule = SignRule::toward({-4.0, 20.0, 8.0}, 0.0);
+  rule.vertical_phase = true;
+  const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_EQ(d.signs.h, 0);
+  EXPECT_EQ(d.signs.v, 1);
+}
+
+TEST(SignHysteresis, GivenOffsetBeyondOneStep_WhenInVerticalPhase_ThenSweepsAgain) {
+  SignRule rule = SignRule::toward({-6.0, 20.0, 8.0}, 0.0);
+  rule.vertical_phase = true;
+  const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_EQ(d.signs.h, 1);
+  EXPECT_EQ(d.signs.v, 0);
+}
+
+TEST(SignHysteresis, GivenVerticalDoneAndHorizontalWithinOneStep_WhenInVerticalPhase_ThenReached) {
+  SignRule rule = SignRule::toward({-4.0, 20.0, 1.0}, 0.0);
+  rule.vertical_phase = true;
+  const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_EQ(d.signs.h, 0);
+  EXPECT_EQ(d.signs.v, 0);
+  EXPECT_TRUE(d.reached);
+}
+
+}  // namespace
