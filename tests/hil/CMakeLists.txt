@@ -15,7 +15,8 @@ set(SAFLIP_HIL_TARGETS saflip_cli hil_imu_probe hil_socketcan_probe)
 if(SAFLIP_HIL_NESTED OR NOT SAFLIP_SANITIZE)
   saflip_add_executable(NAME hil_imu_probe SOURCES imu_probe.cpp
     DEPENDS saflip_drivers_socketcan saflip_drivers_can_imu CLI11::CLI11 nlohmann_json::nlohmann_json)
-  saflip_add_executable(NAME hil_socketcan_probe SOURCES socketcan_probe.cpp DEPENDS saflip_drivers_socketcan)
+  saflip_add_executable(NAME hil_socketcan_probe SOURCES socketcan_probe.cpp
+    DEPENDS saflip_drivers_socketcan saflip_test_support)
 endif()
 if(SAFLIP_HIL_NESTED)
   return()  # the nested build only provides binaries

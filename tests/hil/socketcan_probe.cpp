@@ -3,7 +3,8 @@
 //   classic and FD frames with kernel receive timestamps; filters; the kernel drop counter
 //   (SO_RXQ_OVFL); error frames as health (bus-off, controller problem, restarted); ENOBUFS with a
 //   bounded retry and a counter (tc plug qdisc holds the queue); reopening after the interface
-//   goes down and up, and after it is deleted and created again.
+//   goes down and up, and after it is deleted and created again; send and batched receive make
+//   no heap allocation (allocation guard).
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <poll.h>
@@ -17,6 +18,7 @@
 #include <string>
 
 #include "saflip/socketcan/socketcan.hpp"
+#include "saflip/test/alloc_guard.hpp"
 
 namespace sc = saflip::drivers::can;
 using saflip::hal::CanBusState;
@@ -97,6 +99,34 @@ void classic_fd_timestamps() {
   }
   CanFrame bad = frame(0x123, false, 13, true);
   check("invalid_fd_length_refused", tx.send(bad) < 0 && tx.health().tx_errors == 1);
+}
+
+void no_allocation() {
+  sc::SocketCan tx;
+  sc::SocketCan rx;
+  if (!open_ok(tx) || !open_ok(rx)) {
+    check("open", false);
+    return;
+  }
+  std::array<CanFrame, 40> got{};
+  const CanFrame f = frame(0x0803EB0A, true, 8);
+  const auto run = [&] {
+    int n = 0;
+    for (int i = 0; i < 32; ++i) {
+      n += tx.send(f);
+    }
+    for (int tries = 0; tries < 100 && n > 0; ++tries) {
+      const int r = rx.receive(got);
+      n -= r > 0 ? r : 0;
+    }
+    return n == 0;
+  };
+  (void)run();  // warm up
+  saflip::test::AllocGuard guard;
+  const bool ok = run();
+  const saflip::test::AllocStats st = guard.stop();
+  check("send_receive_no_allocation", ok && st.allocations == 0 && st.deallocations == 0,
+        std::to_string(st.allocations) + " allocations");
 }
 
 void filters() {
@@ -249,6 +279,7 @@ int main(int argc, char** argv) {
   g_iface = argv[1];
   classic_fd_timestamps();
   filters();
+  no_allocation();
   kernel_drops();
   error_frames();
   enobufs();
