@@ -3,5 +3,4 @@
 #   velodyne/    saflip_drivers_velodyne: VLP-16 / Puck LITE / Hi-Res data and position packets
 #   ouster/      saflip_drivers_ouster: LEGACY and RNG19_RFL8_SIG16_NIR16 lidar packets, IMU packets
 #   ouster_json/ saflip_drivers_ouster_json: metadata JSON -> ouster::SensorInfo (start-up only)
-#   udp_source/  saflip_drivers_lidar_udp: hal::LidarSource over UDP for both families
 saflip_add_subdirectories()

@@ -30,6 +30,7 @@ saflip_add_test(NAME test_lidar_cli
 target_compile_definitions(test_lidar_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
 add_dependencies(test_lidar_cli saflip_cli)
 
+# The firmware's LiDAR path end to end: drivers/lidar_source's sources over a real UdpReceiver.
 saflip_add_test(NAME test_udp_lidar_source
   SOURCES test_udp_lidar_source.cpp
-  LIBS saflip_drivers_lidar_udp saflip_test_support)
+  LIBS saflip_drivers_lidar_source saflip_drivers_net saflip_test_support)

@@ -1,21 +1,25 @@
-// hal::LidarSource over real loopback sockets: encoded packets sent with UdpSender come back as
-// the same scans the pure assembler makes, with kernel receive times, position/IMU side channels,
-// and no allocation in poll().
+// The firmware's LiDAR path over real loopback sockets: drivers/lidar_source's Velodyne and Ouster
+// sources reading a net::UdpReceiver (as hal::DatagramSource). Encoded packets sent with UdpSender
+// come back as the scans the pure assembler makes, with kernel receive times; position and IMU
+// packets travel on their own sockets; poll() allocates nothing.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <vector>
 
-#include "saflip/lidar/udp_lidar_source.hpp"
+#include "saflip/lidar_source/packet_lidar_source.hpp"
+#include "saflip/net/udp_receiver.hpp"
+#include "saflip/ouster/ouster_packet.hpp"
 #include "saflip/test/alloc_guard.hpp"
 #include "saflip/velodyne/velodyne_encoder.hpp"
+#include "saflip/velodyne/velodyne_position.hpp"
 
 namespace v = saflip::drivers::velodyne;
 namespace o = saflip::drivers::ouster;
 namespace net = saflip::drivers::net;
-using saflip::drivers::lidar::OusterUdpSource;
-using saflip::drivers::lidar::VelodyneUdpSource;
+using saflip::drivers::lidar_source::OusterSource;
+using saflip::drivers::lidar_source::VelodyneSource;
 
 namespace {
 
@@ -47,16 +51,19 @@ std::vector<std::array<std::uint8_t, v::kPacketBytes>> vlp16_stream(std::size_t 
 
 }  // namespace
 
-TEST(UdpLidarSource, GivenVelodynePacketsOnLoopback_WhenPolled_ThenTheWrappedScansArriveWithTheSentRanges) {
-  VelodyneUdpSource src;
+TEST(UdpLidarSource,
+     GivenVelodynePacketsOnLoopback_WhenPolled_ThenTheWrappedScansArriveWithTheSentRangesAndPositionsOnTheirSocket) {
+  net::UdpReceiver data_rx, pos_rx;
   std::string err;
-  net::UdpConfig pos = loopback();
-  ASSERT_TRUE(src.open(loopback(), &pos, {v::Model::kVlp16}, err)) << err;
+  ASSERT_TRUE(data_rx.open(loopback(), err)) << err;
+  ASSERT_TRUE(pos_rx.open(loopback(), err)) << err;
+  VelodyneSource src;
+  ASSERT_TRUE(src.init({v::Model::kVlp16}, data_rx));
   saflip::hal::LidarScan scan;
   ASSERT_TRUE(scan.init(src.rings(), src.max_columns()));
   net::UdpSender tx, tx_pos;
-  ASSERT_TRUE(tx.open("127.0.0.1", src.data_socket().local_port(), err)) << err;
-  ASSERT_TRUE(tx_pos.open("127.0.0.1", src.position_socket().local_port(), err)) << err;
+  ASSERT_TRUE(tx.open("127.0.0.1", data_rx.local_port(), err)) << err;
+  ASSERT_TRUE(tx_pos.open("127.0.0.1", pos_rx.local_port(), err)) << err;
   std::vector<float> ranges;
   const auto packets = vlp16_stream(100, ranges);  // wrap after ~2.1 packets: scan 0 partial, then a full turn
   std::vector<saflip::hal::LidarScan> got;
@@ -73,16 +80,27 @@ TEST(UdpLidarSource, GivenVelodynePacketsOnLoopback_WhenPolled_ThenTheWrappedSca
   v::encode_position_packet(p, pb);
   ASSERT_TRUE(tx_pos.send(pb));
   ASSERT_TRUE(tx.send(std::vector<std::uint8_t>(1212, 0)));  // not a VLP-16 packet
-  for (int polls = 0; polls < 100 && src.position_packets() == 0; ++polls) {
+  for (int polls = 0; polls < 100 && src.counters().dropped(saflip::hal::LidarDrop::kWrongSize) == 0; ++polls) {
     src.poll(scan);
+  }
+  std::vector<v::PositionPacket> positions;
+  for (int polls = 0; polls < 100 && positions.empty(); ++polls) {
+    const int n = pos_rx.receive();
+    for (int i = 0; i < n; ++i) {
+      v::PositionPacket got_pos;
+      saflip::hal::LidarDrop why{};
+      ASSERT_TRUE(v::decode_position_packet(pos_rx.datagram(static_cast<std::size_t>(i)).payload, got_pos, why));
+      positions.push_back(got_pos);
+    }
   }
   ASSERT_EQ(got.size(), 2U);  // wraps after packets 2.1 and 77.4: the partial head, one full turn
   EXPECT_FALSE(got[0].meta.complete);
   EXPECT_TRUE(got[1].meta.complete);
   EXPECT_GT(got[1].meta.t_ns, got[0].meta.t_ns);
   EXPECT_GT(got[0].meta.t_ns, 0);  // kernel receive time
-  EXPECT_EQ(src.position_packets(), 1U);
-  EXPECT_EQ(src.last_position().timestamp_us, 777U);
+  ASSERT_EQ(positions.size(), 1U);
+  EXPECT_EQ(positions[0].timestamp_us, 777U);
+  EXPECT_EQ(positions[0].pps, v::PpsStatus::kLocked);
   EXPECT_EQ(src.counters().dropped(saflip::hal::LidarDrop::kWrongSize), 1U);
   // The head scan's columns are the first sent columns, ranges to the format's 2 mm.
   for (std::uint32_t c = 0; c < got[0].columns(); ++c) {
@@ -93,13 +111,15 @@ TEST(UdpLidarSource, GivenVelodynePacketsOnLoopback_WhenPolled_ThenTheWrappedSca
 }
 
 TEST(UdpLidarSource, GivenAWarmVelodyneSource_WhenPollingACompleteTurn_ThenNothingIsAllocated) {
-  VelodyneUdpSource src;
+  net::UdpReceiver rx;
   std::string err;
-  ASSERT_TRUE(src.open(loopback(), nullptr, {v::Model::kVlp16}, err)) << err;
+  ASSERT_TRUE(rx.open(loopback(), err)) << err;
+  VelodyneSource src;
+  ASSERT_TRUE(src.init({v::Model::kVlp16}, rx));
   saflip::hal::LidarScan scan;
   ASSERT_TRUE(scan.init(src.rings(), src.max_columns()));
   net::UdpSender tx;
-  ASSERT_TRUE(tx.open("127.0.0.1", src.data_socket().local_port(), err));
+  ASSERT_TRUE(tx.open("127.0.0.1", rx.local_port(), err));
   std::vector<float> ranges;
   const auto packets = vlp16_stream(240, ranges);
   int scans = 0;
@@ -128,14 +148,17 @@ TEST(UdpLidarSource, GivenAnOusterFrameAndImuOnLoopback_WhenPolled_ThenOneComple
     info.beam_altitude_deg.push_back(15.0 - 2.0 * b);
     info.beam_azimuth_deg.push_back(0.0);
   }
-  OusterUdpSource src;
+  net::UdpReceiver lidar_rx, imu_rx;
   std::string err;
-  const net::UdpConfig imu = loopback();
-  ASSERT_TRUE(src.open(loopback(), &imu, info, err)) << err;
+  ASSERT_TRUE(lidar_rx.open(loopback(), err)) << err;
+  ASSERT_TRUE(imu_rx.open(loopback(), err)) << err;
+  OusterSource src;
+  const char* what = nullptr;
+  ASSERT_TRUE(src.init(info, lidar_rx, what)) << what;
   saflip::hal::LidarScan scan;
   ASSERT_TRUE(scan.init(src.rings(), src.max_columns()));
   net::UdpSender tx;
-  ASSERT_TRUE(tx.open("127.0.0.1", src.lidar_socket().local_port(), err));
+  ASSERT_TRUE(tx.open("127.0.0.1", lidar_rx.local_port(), err));
   const o::BeamOrder order = o::beam_order(info);
   std::vector<float> r(16 * 16, 12.345F);
   std::vector<std::uint8_t> refl(16 * 16, 1);
@@ -151,18 +174,23 @@ TEST(UdpLidarSource, GivenAnOusterFrameAndImuOnLoopback_WhenPolled_ThenOneComple
     scans += src.poll(scan) == saflip::hal::LidarPoll::kScan ? 1 : 0;
   }
   net::UdpSender tx_imu;
-  ASSERT_TRUE(tx_imu.open("127.0.0.1", src.imu_socket().local_port(), err));
+  ASSERT_TRUE(tx_imu.open("127.0.0.1", imu_rx.local_port(), err));
   std::array<std::uint8_t, o::kImuPacketBytes> ib{};
   o::encode_imu_packet({11, 12, 13, {0.0F, 0.0F, 1.0F}, {0.5F, 0.0F, 0.0F}}, ib);
   ASSERT_TRUE(tx_imu.send(ib));
-  saflip::hal::LidarScan unused;
-  ASSERT_TRUE(unused.init(src.rings(), src.max_columns()));
-  for (int polls = 0; polls < 100 && src.imu_packets() == 0; ++polls) {
-    src.poll(unused);
+  std::vector<o::ImuPacket> imus;
+  for (int polls = 0; polls < 100 && imus.empty(); ++polls) {
+    const int n = imu_rx.receive();
+    for (int i = 0; i < n; ++i) {
+      o::ImuPacket imu;
+      saflip::hal::LidarDrop why{};
+      ASSERT_TRUE(o::decode_imu_packet(imu_rx.datagram(static_cast<std::size_t>(i)).payload, imu, why));
+      imus.push_back(imu);
+    }
   }
-  EXPECT_EQ(src.imu_packets(), 1U);
-  EXPECT_EQ(src.last_imu().gyro_ns, 13U);
-  EXPECT_EQ(src.last_imu().accel_g[2], 1.0F);
+  ASSERT_EQ(imus.size(), 1U);
+  EXPECT_EQ(imus[0].gyro_ns, 13U);
+  EXPECT_EQ(imus[0].accel_g[2], 1.0F);
   ASSERT_EQ(scans, 1);
   EXPECT_TRUE(scan.meta.complete);
   EXPECT_EQ(scan.meta.frame_id, 3U);

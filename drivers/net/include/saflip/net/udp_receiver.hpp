@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "saflip/hal/datagram.hpp"
+
 namespace saflip::drivers::net {
 
 struct UdpConfig {
@@ -43,19 +45,18 @@ struct UdpCounters {
   std::uint64_t missing_timestamps = 0;  // no kernel timestamp: receive time used instead
 };
 
-struct Received {
-  std::span<const std::uint8_t> payload;  // valid until the next receive()
-  std::int64_t t_ns = 0;                  // kernel receive time on CLOCK_MONOTONIC
-  std::uint32_t src_ip = 0;               // host order
-  std::uint16_t src_port = 0;
-};
+/// One received datagram: payload view (valid until the next receive()), kernel receive time on
+/// CLOCK_MONOTONIC, sender address in host order.
+using Received = hal::Datagram;
 
-class UdpReceiver {
+/// The flight computer's hal::DatagramSource: plug it into drivers/lidar_source's Velodyne and
+/// Ouster sources.
+class UdpReceiver final : public hal::DatagramSource {
  public:
   UdpReceiver() = default;
   UdpReceiver(const UdpReceiver&) = delete;
   UdpReceiver& operator=(const UdpReceiver&) = delete;
-  ~UdpReceiver();
+  ~UdpReceiver() override;
 
   /// Opens, configures and binds the socket; allocates batch buffers. Start-up only. Returns false
   /// with `error` naming the setting and the system error. Non-fatal problems (a capped receive
@@ -66,8 +67,8 @@ class UdpReceiver {
   /// One non-blocking recvmmsg batch. Returns the number of accepted datagrams now readable with
   /// datagram(i) (0 when nothing was waiting or all were dropped), or -1 on a socket error
   /// (counted). No allocation; O(batch). Real-time thread.
-  int receive();
-  [[nodiscard]] const Received& datagram(std::size_t i) const { return received_[i]; }
+  int receive() override;
+  [[nodiscard]] Received datagram(std::size_t i) const override { return received_[i]; }
 
   [[nodiscard]] const UdpCounters& counters() const { return counters_; }
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
