@@ -7,35 +7,58 @@ namespace saflip::core {
 
 const char* to_string(MissionState s) {
   switch (s) {
-    case MissionState::kIdle: return "IDLE";
-    case MissionState::kTransit: return "TRANSIT";
-    case MissionState::kInspect: return "INSPECT";
-    case MissionState::kHold: return "HOLD";
-    case MissionState::kReturn: return "RETURN";
-    case MissionState::kDone: return "DONE";
-    case MissionState::kAbort: return "ABORT";
+    case MissionState::kIdle:
+      return "IDLE";
+    case MissionState::kTransit:
+      return "TRANSIT";
+    case MissionState::kInspect:
+      return "INSPECT";
+    case MissionState::kHold:
+      return "HOLD";
+    case MissionState::kReturn:
+      return "RETURN";
+    case MissionState::kDone:
+      return "DONE";
+    case MissionState::kAbort:
+      return "ABORT";
   }
   return "UNKNOWN";
 }
 
 const char* to_string(EventReason r) {
   switch (r) {
-    case EventReason::kStarted: return "started";
-    case EventReason::kFirstLandmarkReached: return "first landmark reached";
-    case EventReason::kLandmarkReached: return "landmark reached";
-    case EventReason::kVerticalSwitch: return "vertical overlap switch";
-    case EventReason::kHorizontalSweep: return "horizontal sweep";
-    case EventReason::kAllLandmarksReached: return "all landmarks reached";
-    case EventReason::kReturnApproach: return "return: direct approach to start";
-    case EventReason::kReturnComplete: return "returned to start";
-    case EventReason::kNoSurface: return "no surface of interest";
-    case EventReason::kSafetyVeto: return "safety veto";
-    case EventReason::kStaleSensor: return "stale sensor";
-    case EventReason::kResumed: return "resumed";
-    case EventReason::kHoldTimeout: return "hold timeout";
-    case EventReason::kNoSurfaceReturn: return "no surface: return";
-    case EventReason::kReturnBlocked: return "return blocked";
-    case EventReason::kOperatorAbort: return "operator abort";
+    case EventReason::kStarted:
+      return "started";
+    case EventReason::kFirstLandmarkReached:
+      return "first landmark reached";
+    case EventReason::kLandmarkReached:
+      return "landmark reached";
+    case EventReason::kVerticalSwitch:
+      return "vertical overlap switch";
+    case EventReason::kHorizontalSweep:
+      return "horizontal sweep";
+    case EventReason::kAllLandmarksReached:
+      return "all landmarks reached";
+    case EventReason::kReturnApproach:
+      return "return: direct approach to start";
+    case EventReason::kReturnComplete:
+      return "returned to start";
+    case EventReason::kNoSurface:
+      return "no surface of interest";
+    case EventReason::kSafetyVeto:
+      return "safety veto";
+    case EventReason::kStaleSensor:
+      return "stale sensor";
+    case EventReason::kResumed:
+      return "resumed";
+    case EventReason::kHoldTimeout:
+      return "hold timeout";
+    case EventReason::kNoSurfaceReturn:
+      return "no surface: return";
+    case EventReason::kReturnBlocked:
+      return "return blocked";
+    case EventReason::kOperatorAbort:
+      return "operator abort";
   }
   return "unknown";
 }
@@ -176,6 +199,8 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
   // Each pass either breaks or advances the landmark, so the loop ends within count + 1 passes.
   for (std::uint32_t pass = 0; pass <= route_.count; ++pass) {
     rule = SignRule::toward(route_.waypoints_map_m[landmark_], params_.mission.locality_radius_m);
+    rule.vertical_phase = sweep_ == Sweep::kVertical;
+    rule.max_landmark_depth_m = params_.view.d_view_m;
     first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
     out_.surface = first.status;
     if (first.status != StepStatus::kOk) {
@@ -275,8 +300,8 @@ const MissionOutput& Mission::update(const MissionInput& in, const NearestSource
     case MissionState::kHold: {
       hold_here(hold_pose_);
       const bool timed_out = in.t_ns - hold_since_ns_ >= params_.safety.hold_timeout_ns;
-      const bool give_up_now = hold_cause_ == EventReason::kNoSurface &&
-                               params_.mission.on_no_surface == NoSurfaceAction::kReturn;
+      const bool give_up_now =
+          hold_cause_ == EventReason::kNoSurface && params_.mission.on_no_surface == NoSurfaceAction::kReturn;
       if ((timed_out || give_up_now) && resume_state_ == MissionState::kReturn) {
         if (timed_out) {
           transition(MissionState::kAbort, EventReason::kReturnBlocked, in.t_ns);

@@ -9,8 +9,12 @@ namespace {
 
 const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();
 
-int sign_of(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
-int clamp_sign(int s) { return s > 0 ? 1 : (s < 0 ? -1 : 0); }
+int sign_of(double v) {
+  return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0);
+}
+int clamp_sign(int s) {
+  return s > 0 ? 1 : (s < 0 ? -1 : 0);
+}
 
 bool nearest_point(const NearestSource& surface, const Eigen::Vector3d& x, Eigen::Vector3d& p_out) {
   Eigen::Vector3f p;
@@ -36,9 +40,12 @@ Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& nu_x, const Eigen::Vector
 
 const char* to_string(StepStatus s) {
   switch (s) {
-    case StepStatus::kOk: return "ok";
-    case StepStatus::kNoSurface: return "no_surface";
-    case StepStatus::kOnSurface: return "on_surface";
+    case StepStatus::kOk:
+      return "ok";
+    case StepStatus::kNoSurface:
+      return "no_surface";
+    case StepStatus::kOnSurface:
+      return "on_surface";
   }
   return "unknown";
 }
@@ -90,7 +97,8 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
   out.offset_v_m = frame.nu_z.dot(to_target);
   const double abs_h = std::abs(out.offset_h_m);
   const double abs_v = std::abs(out.offset_v_m);
-  if (abs_h > d_hov_m / 2.0) {
+  const double h_gate_m = rule.vertical_phase ? d_hov_m : d_hov_m / 2.0;
+  if (abs_h > h_gate_m) {
     out.signs = Signs{sign_of(out.offset_h_m), 0};
   } else if (abs_v > d_vov_m / 2.0) {
     out.signs = Signs{0, sign_of(out.offset_v_m)};
@@ -99,6 +107,11 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
   }
   const double radius = rule.locality_radius_m > 0.0 ? rule.locality_radius_m : d_hov_m / 2.0;
   out.reached = (abs_h <= radius && abs_v <= radius) || (out.signs.h == 0 && out.signs.v == 0);
+  const double depth_m = frame.nu_x.dot(to_target) - frame.d_m;
+  if (rule.max_landmark_depth_m > 0.0 && depth_m > rule.max_landmark_depth_m) {
+    out.signs = Signs{out.offset_h_m < 0.0 ? -1 : 1, 0};
+    out.reached = false;
+  }
   return out;
 }
 
@@ -121,8 +134,7 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
   step.decision = decide_signs(rule, start.p_map_m, f, step.d_hov_m, step.d_vov_m);
   const auto s_h = static_cast<double>(step.decision.signs.h);
   const auto s_v = static_cast<double>(step.decision.signs.v);
-  step.ref.p_map_m = start.p_map_m + f.nu_x * step.d_insp_m + s_h * f.nu_y * step.d_hov_m +
-                     s_v * f.nu_z * step.d_vov_m;
+  step.ref.p_map_m = start.p_map_m + f.nu_x * step.d_insp_m + s_h * f.nu_y * step.d_hov_m + s_v * f.nu_z * step.d_vov_m;
 
   // Step 5: yaw toward the surface as seen from x_ref, not from x (the original code's shortcut).
   step.ref.yaw_rad = start.yaw_rad;

@@ -1,6 +1,6 @@
-// The landmark sign rule's hysteresis (view_step.hpp SignRule::vertical_phase): once the mission
-// is in a vertical overlap switch, a horizontal offset between half and one step does not send it
-// back to sweeping.
+// The landmark sign rule's robustness guards (view_step.hpp SignRule): hysteresis - once the
+// mission is in a vertical overlap switch, a horizontal offset between half and one step does not
+// send it back to sweeping - and the depth guard for landmarks round a corner.
 #include <gtest/gtest.h>
 
 #include "saflip/core/view_step.hpp"
@@ -50,6 +50,24 @@ TEST(SignHysteresis, GivenVerticalDoneAndHorizontalWithinOneStep_WhenInVerticalP
   const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
   EXPECT_EQ(d.signs.h, 0);
   EXPECT_EQ(d.signs.v, 0);
+  EXPECT_TRUE(d.reached);
+}
+
+TEST(LandmarkDepth, GivenLandmarkFarBehindTheFaceInView_WhenTangentiallyAligned_ThenNotReachedAndSweepGoesOn) {
+  // Round an external corner: W lies 30 m behind the surface seen, its tangential offset ~0.
+  SignRule rule = SignRule::toward({-0.5, 50.0, 0.0}, 0.0);
+  rule.max_landmark_depth_m = 20.0;
+  const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_FALSE(d.reached);
+  EXPECT_EQ(d.signs.h, 1);  // toward the side W lies on (+0.5 m along nu_y = -x)
+  EXPECT_EQ(d.signs.v, 0);
+}
+
+TEST(LandmarkDepth, GivenLandmarkOnARecededFace_WhenAligned_ThenReached) {
+  // The face receded 8 m behind where W was drawn: W lies in front of the surface seen.
+  SignRule rule = SignRule::toward({-0.5, 12.0, 0.0}, 0.0);
+  rule.max_landmark_depth_m = 20.0;
+  const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
   EXPECT_TRUE(d.reached);
 }
 

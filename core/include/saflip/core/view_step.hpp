@@ -67,10 +67,20 @@ struct SignRule {
   Signs fixed{};
   Eigen::Vector3d target_map_m = Eigen::Vector3d::Zero();  // landmark W_j (kTowardTarget)
   double locality_radius_m = 0.0;                          // 0 = half a horizontal step
+  // In a vertical overlap switch the horizontal sweep resumes only beyond a whole horizontal step,
+  // not half: on a rough face the nearest point (and so nu_y) jitters, and a landmark lying metres
+  // off the face swings across the half-step gate, which flipped the mission between sweeping and
+  // switching for minutes in the simulated pit (hysteresis).
+  bool vertical_phase = false;
+  // A landmark lying this far behind the surface in view (along nu_x, beyond d) is not on the face
+  // being inspected - typically it is round an external corner, where its tangential offsets
+  // vanish at the corner line - so it is never "reached" there and the sweep carries on toward
+  // it (and round the corner). 0 = off. Recession stays far below it: the mission uses d_view.
+  double max_landmark_depth_m = 0.0;
 
-  static SignRule fixed_signs(int s_h, int s_v) { return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0}; }
+  static SignRule fixed_signs(int s_h, int s_v) { return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0}; }
   static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
-    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m};
+    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0};
   }
 };
 
@@ -103,7 +113,7 @@ struct ViewStep {
   SignDecision decision{};
   ViewPose ref{};
   Eigen::Vector3d p_nn_ref_map_m = Eigen::Vector3d::Zero();  // nearest point to x_ref (yaw)
-  bool yaw_kept = false;  // nu'_x was vertical: ref yaw = start yaw
+  bool yaw_kept = false;                                     // nu'_x was vertical: ref yaw = start yaw
 };
 
 /// Step overlap lengths at distance d (step 3).
