@@ -11,8 +11,11 @@ vehicle:
   gust_std_mps: 0.3
 filter: {margin_deg: 0}
 geofence: {polygon: [[-70, -70], [100, -70], [100, 100], [-70, 100]], z_min_m: 2, z_max_m: 45}
+# Progress toward a landmark counts only in the face's tangent plane, so a landmark around the
+# corner would already count as reached at the corner: the route marks the corner itself.
 waypoints:
   - [0, 28, 10]
+  - [0, 0, 10]
   - [28, 0, 10]
 roi:
   polygon: [[-3, -3], [32, -3], [32, 3], [3, 3], [3, 32], [-3, 32]]

@@ -15,8 +15,6 @@ using config::detail::Reader;
 
 constexpr std::array<const char*, 7> kSimSections{"name", "world", "lidar", "vehicle", "sim", "roi", "camera"};
 constexpr double kDeg = std::numbers::pi / 180.0;
-const Range kPositive{0.0, 1e9, true, false};
-const Range kNonNegative{0.0, 1e9};
 const Range kAny{-1e9, 1e9};
 
 bool read_vector(Reader& r, const YAML::Node& map, const char* key, const std::string& path, std::size_t n,

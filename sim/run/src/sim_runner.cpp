@@ -267,9 +267,10 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
       }
     }
     // An image is a view pose the vehicle really reached; only surface-relative view poses are
-    // images (TRANSIT and INSPECT), not the straight legs home.
+    // images (TRANSIT and INSPECT), not the straight legs home. Sweep ids count the horizontal
+    // sweeps begun: a vertical switch's images belong to the sweep they leave.
     if (have_reference && (state == core::MissionState::kTransit || state == core::MissionState::kInspect)) {
-      if (captures.update(t1, vehicle.true_view_pose(), reference_id, last_reference, std::max(0, sweeps_begun - 1)) &&
+      if (captures.update(t1, vehicle.true_view_pose(), reference_id, last_reference, sweeps_begun) &&
           options.write_files) {
         log.capture(t1, static_cast<std::uint32_t>(captures.captures().size() - 1), vehicle.true_view_pose(),
                     foxglove::Rgba{0.2, 0.6, 1.0, 1.0});
@@ -282,7 +283,7 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
     }
     if (t1 >= next_distance && state == core::MissionState::kInspect) {
       next_distance += 500'000'000;
-      const auto d = true_viewing_distance(*world, camera, vehicle.true_view_pose(), 150.0, 33);
+      const auto d = true_viewing_distance(*world, camera, vehicle.true_view_pose(), 150.0);
       if (d) {
         distance_series.emplace_back(static_cast<double>(t1 - kT0Ns) * 1e-9, *d);
       }
