@@ -15,7 +15,7 @@ world:
 lidar: {model: vlp16, rpm: 600, mount_m: [0, 0, 0.15], mount_rpy_deg: [0, 10, 0], range_noise_m: 0.01}
 
 vehicle:
-  start: [-36, -30, 8, 90]        # hovering in the pit, facing the wall (+y)
+  start: [-36, -14, 8, 90]        # hovering in the pit, facing the wall (+y), near W1
   speed_max_mps: 4
   gust_std_mps: 0.5
   seed: 3
@@ -36,7 +36,7 @@ waypoints:
   - [-36, 15, 20]
 
 roi:
-  polygon: [[-40, -10], [40, -10], [40, 45], [-40, 45]]
+  polygon: [[-36, -10], [36, -10], [36, 45], [-36, 45]]   # the stretch between the landmarks
   z_min_m: 1
   z_max_m: 27
   kinds: [face]

@@ -191,7 +191,8 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
   std::uint32_t reference_id = 0;
   core::ViewPose last_reference{};
   bool have_reference = false;
-  int sweeps_begun = 0;
+  int sweep_id = 0;              // horizontal sweeps begun (the first needs no event)
+  bool vertical_switch = false;  // in a vertical overlap switch
   core::MissionState state = core::MissionState::kIdle;
   const auto cycle_period_ns = static_cast<std::int64_t>(1e9 / m.sim.cycle_hz);
   const auto t_end = kT0Ns + static_cast<std::int64_t>(m.sim.max_duration_s * 1e9);
@@ -248,7 +249,12 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
         const core::MissionState before =
             result.events.empty() ? core::MissionState::kIdle : result.events.back().state;
         result.events.push_back(e);
-        sweeps_begun += e.reason == core::EventReason::kHorizontalSweep ? 1 : 0;
+        if (e.reason == core::EventReason::kHorizontalSweep) {
+          ++sweep_id;
+          vertical_switch = false;
+        } else if (e.reason == core::EventReason::kVerticalSwitch) {
+          vertical_switch = true;
+        }
         std::string text = std::string(core::to_string(e.reason));
         if (e.veto != core::VetoReason::kNone) {
           text += std::string(" (") + core::to_string(e.veto) + ")";
@@ -267,10 +273,11 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
       }
     }
     // An image is a view pose the vehicle really reached; only surface-relative view poses are
-    // images (TRANSIT and INSPECT), not the straight legs home. Sweep ids count the horizontal
-    // sweeps begun: a vertical switch's images belong to the sweep they leave.
+    // images (TRANSIT and INSPECT), not the straight legs home. Overlaps pair images of one
+    // horizontal sweep (DESIGN 7.1): transit and vertical-switch images belong to none (-1).
     if (have_reference && (state == core::MissionState::kTransit || state == core::MissionState::kInspect)) {
-      if (captures.update(t1, vehicle.true_view_pose(), reference_id, last_reference, sweeps_begun) &&
+      const int sweep = state == core::MissionState::kInspect && !vertical_switch ? sweep_id : -1;
+      if (captures.update(t1, vehicle.true_view_pose(), reference_id, last_reference, sweep) &&
           options.write_files) {
         log.capture(t1, static_cast<std::uint32_t>(captures.captures().size() - 1), vehicle.true_view_pose(),
                     foxglove::Rgba{0.2, 0.6, 1.0, 1.0});

@@ -15,8 +15,10 @@ FlightScore score_flight(const World& world, const ScoringParams& prm, std::span
     cs.d_true_m = true_viewing_distance(world, prm.camera, captures[i].pose, prm.max_range_m, prm.distance_grid);
     if (cs.d_true_m) vd_errors.push_back(std::abs(*cs.d_true_m - prm.d_view_m));
   }
-  // Forward: consecutive captures of one sweep, in capture order.
+  // Forward: consecutive captures of one sweep, in capture order. Captures outside any sweep
+  // (sweep < 0: the transit, a vertical overlap switch) are images too but pair with nothing.
   for (std::size_t i = 0; i + 1 < captures.size(); ++i) {
+    if (captures[i].sweep < 0) continue;
     std::size_t next = i + 1;
     while (next < captures.size() && captures[next].sweep != captures[i].sweep) ++next;
     if (next == captures.size()) continue;
@@ -28,10 +30,13 @@ FlightScore score_flight(const World& world, const ScoringParams& prm, std::span
   }
   // Side: each capture against its best match in the next sweep that has captures.
   std::vector<int> sweeps;
-  for (const auto& c : captures) sweeps.push_back(c.sweep);
+  for (const auto& c : captures) {
+    if (c.sweep >= 0) sweeps.push_back(c.sweep);
+  }
   std::sort(sweeps.begin(), sweeps.end());
   sweeps.erase(std::unique(sweeps.begin(), sweeps.end()), sweeps.end());
   for (std::size_t i = 0; i < captures.size(); ++i) {
+    if (captures[i].sweep < 0) continue;
     const auto it = std::upper_bound(sweeps.begin(), sweeps.end(), captures[i].sweep);
     if (it == sweeps.end()) continue;
     std::optional<double> best;

@@ -21,7 +21,8 @@ struct CaptureTolerance {
 
 struct Capture {
   std::uint32_t reference_id = 0;  // which view pose (the planner's reference counter)
-  int sweep = 0;                   // mission sweep (row) the view pose belongs to
+  int sweep = 0;                   // mission sweep (row) the view pose belongs to; < 0: none
+                                   // (transit, vertical overlap switch): no overlap pairs
   std::int64_t t_ns = 0;
   core::ViewPose pose;             // true vehicle pose when the image was taken
   core::ViewPose reference;        // the view pose it was aiming for
