@@ -58,7 +58,9 @@ saflip::core::MissionRoute route() {
 }
 
 const ViewPose kVehicle{Eigen::Vector3d::Zero(), 0.0};
-MissionInput input() { return MissionInput{1, kVehicle, saflip::core::SensorTimes{1, 1, 1}}; }
+MissionInput input() {
+  return MissionInput{1, kVehicle, saflip::core::SensorTimes{1, 1, 1}};
+}
 
 bool check_full_horizon(benchmark::State& state, const saflip::core::MissionOutput& out, std::uint32_t n) {
   if (out.state != saflip::core::MissionState::kTransit || out.reference_count != n || !out.verdict.accepted()) {
@@ -170,8 +172,8 @@ void bm_planner_cycle_nanoflann(benchmark::State& state, std::uint32_t points, s
   const NanoflannSource all_sensor(all_tree, all_pts);
   const saflip::core::SensorFrameSource all(all_sensor, saflip::core::Transform::Identity());
   auto cycle = [&]() -> const saflip::core::MissionOutput& {
-    processor.process(s.points, s.cfg.rings, s.cfg.columns, saflip::core::Transform::Identity(), kVehicle,
-                      params.view, params.filter);
+    processor.process(s.points, s.cfg.rings, s.cfg.columns, saflip::core::Transform::Identity(), kVehicle, params.view,
+                      params.filter);
     compact(processor.surface_map(), surface_pts);
     compact(s.points, all_pts);  // every point, sensor frame (as the planner does)
     surface_tree.buildIndex();

@@ -33,8 +33,9 @@ std::vector<saflip::sim::Ray> scan_rays(std::uint32_t rings, std::uint32_t colum
       const double el = (-22.5 + 45.0 * r / (rings - 1)) * std::numbers::pi / 180.0;
       saflip::sim::Ray ray;
       ray.origin_m = {0.0F, -18.0F, 14.0F};
-      ray.direction = Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(az)),
-                                      static_cast<float>(std::cos(el) * std::sin(az)), static_cast<float>(std::sin(el)));
+      ray.direction =
+          Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(az)),
+                          static_cast<float>(std::cos(el) * std::sin(az)), static_cast<float>(std::sin(el)));
       ray.t_max = 120.0F;
       rays.push_back(ray);
     }
@@ -71,7 +72,8 @@ void BM_WorldCastSingle(benchmark::State& state) {
   const auto rays = scan_rays(64, static_cast<std::uint32_t>(state.range(0)) / 64);
   std::vector<saflip::sim::RayHit> hits(rays.size());
   for (auto _ : state) {
-    for (std::size_t i = 0; i < rays.size(); ++i) hits[i] = w.cast(rays[i]);
+    for (std::size_t i = 0; i < rays.size(); ++i)
+      hits[i] = w.cast(rays[i]);
     benchmark::DoNotOptimize(hits.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(rays.size()));
@@ -94,8 +96,8 @@ void BM_TrueViewingDistance(benchmark::State& state) {
   const World& w = pit_world();
   const saflip::sim::CameraModel cam;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(saflip::sim::true_viewing_distance(w, cam, {{0.0, -16.0, 14.0}, std::numbers::pi / 2}, 120.0,
-                                                                static_cast<int>(state.range(0))));
+    benchmark::DoNotOptimize(saflip::sim::true_viewing_distance(w, cam, {{0.0, -16.0, 14.0}, std::numbers::pi / 2},
+                                                                120.0, static_cast<int>(state.range(0))));
   }
 }
 BENCHMARK(BM_TrueViewingDistance)->Arg(9)->Arg(17)->Unit(benchmark::kMicrosecond);

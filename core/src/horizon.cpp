@@ -32,8 +32,7 @@ StepStatus plan_horizon(const NearestSource& surface, const ViewPose& start, con
   return plan_steps(surface, start, nullptr, rule, params, out);
 }
 
-StepStatus extend_horizon(const NearestSource& surface, const SignRule& rule, const ViewParams& params,
-                          Horizon& out) {
+StepStatus extend_horizon(const NearestSource& surface, const SignRule& rule, const ViewParams& params, Horizon& out) {
   if (out.size == 0 || out.status != StepStatus::kOk) {
     return out.status;
   }

@@ -11,8 +11,8 @@ bool Planner::init(const PlannerParams& params, const MissionRoute& route, std::
 }
 
 const MissionOutput& Planner::cycle(const ScanView& scan, const MissionInput& in) {
-  bool ok = scan_.process(scan.points_sensor, scan.rings, scan.columns, scan.T_map_sensor, in.vehicle,
-                          params_.view, params_.filter);
+  bool ok = scan_.process(scan.points_sensor, scan.rings, scan.columns, scan.T_map_sensor, in.vehicle, params_.view,
+                          params_.filter);
   // A refused scan leaves both sets empty, and an index refusing a layout is empty too.
   ok = surface_index_.rebuild(scan_.surface_map(), scan_.rings(), scan_.surface_columns()) && ok;
   // Every point, in the sensor frame (a refused scan leaves this index empty too).

@@ -6,8 +6,12 @@
 namespace saflip::core {
 namespace {
 
-bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool in_open_unit(double v) { return std::isfinite(v) && v > 0.0 && v < 1.0; }
+bool finite_positive(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
+bool in_open_unit(double v) {
+  return std::isfinite(v) && v > 0.0 && v < 1.0;
+}
 
 // On the segment a-b (within a tolerance scaled to its length)?
 bool on_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -77,14 +81,12 @@ ParamsCheck check(const PlannerParams& p) {
   }
   const FilterParams& f = p.filter;
   if (!(f.margin_rad >= 0.0) || !(v.hfov_rad / 2.0 + f.margin_rad < pi / 2.0) ||
-      !(v.vfov_rad / 2.0 + f.margin_rad < pi / 2.0) || !(f.range_min_m >= 0.0) ||
-      !(f.range_min_m < f.range_max_m) || !std::isfinite(f.range_max_m) || !(f.ground_band_m >= 0.0) ||
-      !std::isfinite(f.ground_band_m)) {
+      !(v.vfov_rad / 2.0 + f.margin_rad < pi / 2.0) || !(f.range_min_m >= 0.0) || !(f.range_min_m < f.range_max_m) ||
+      !std::isfinite(f.range_max_m) || !(f.ground_band_m >= 0.0) || !std::isfinite(f.ground_band_m)) {
     return ParamsCheck::kBadFilter;
   }
   const MissionParams& m = p.mission;
-  if (!(m.locality_radius_m >= 0.0) || !std::isfinite(m.locality_radius_m) ||
-      !finite_positive(m.return_tolerance_m)) {
+  if (!(m.locality_radius_m >= 0.0) || !std::isfinite(m.locality_radius_m) || !finite_positive(m.return_tolerance_m)) {
     return ParamsCheck::kBadMission;
   }
   return ParamsCheck::kOk;
@@ -92,14 +94,22 @@ ParamsCheck check(const PlannerParams& p) {
 
 const char* to_string(ParamsCheck c) {
   switch (c) {
-    case ParamsCheck::kOk: return "ok";
-    case ParamsCheck::kBadViewDistance: return "d_view must be finite and greater than clearance_min";
-    case ParamsCheck::kBadFov: return "fields of view must lie in (0, 180) deg and camera yaw be finite";
-    case ParamsCheck::kBadOverlap: return "overlaps gamma_h, gamma_v must lie in (0, 1)";
-    case ParamsCheck::kBadHorizon: return "horizon N must lie in 1..64";
-    case ParamsCheck::kBadFilter: return "filter: margin >= 0, half-angles + margin < 90 deg, 0 <= range_min < range_max, ground band >= 0";
-    case ParamsCheck::kBadMission: return "mission: locality radius >= 0, return tolerance > 0";
-    case ParamsCheck::kBadSafety: return "safety: clearance, step_max, ages and hold timeout > 0; z_min < z_max; geofence 0 or 3..32 vertices";
+    case ParamsCheck::kOk:
+      return "ok";
+    case ParamsCheck::kBadViewDistance:
+      return "d_view must be finite and greater than clearance_min";
+    case ParamsCheck::kBadFov:
+      return "fields of view must lie in (0, 180) deg and camera yaw be finite";
+    case ParamsCheck::kBadOverlap:
+      return "overlaps gamma_h, gamma_v must lie in (0, 1)";
+    case ParamsCheck::kBadHorizon:
+      return "horizon N must lie in 1..64";
+    case ParamsCheck::kBadFilter:
+      return "filter: margin >= 0, half-angles + margin < 90 deg, 0 <= range_min < range_max, ground band >= 0";
+    case ParamsCheck::kBadMission:
+      return "mission: locality radius >= 0, return tolerance > 0";
+    case ParamsCheck::kBadSafety:
+      return "safety: clearance, step_max, ages and hold timeout > 0; z_min < z_max; geofence 0 or 3..32 vertices";
   }
   return "unknown";
 }

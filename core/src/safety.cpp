@@ -6,22 +6,32 @@ namespace saflip::core {
 
 const char* to_string(VetoReason r) {
   switch (r) {
-    case VetoReason::kNone: return "none";
-    case VetoReason::kEmptyHorizon: return "empty horizon";
-    case VetoReason::kNonFinite: return "non-finite reference";
-    case VetoReason::kStepTooLong: return "step longer than step_max";
-    case VetoReason::kOutsideGeofence: return "reference outside the geofence";
-    case VetoReason::kClearance: return "scan point closer than clearance_min";
+    case VetoReason::kNone:
+      return "none";
+    case VetoReason::kEmptyHorizon:
+      return "empty horizon";
+    case VetoReason::kNonFinite:
+      return "non-finite reference";
+    case VetoReason::kStepTooLong:
+      return "step longer than step_max";
+    case VetoReason::kOutsideGeofence:
+      return "reference outside the geofence";
+    case VetoReason::kClearance:
+      return "scan point closer than clearance_min";
   }
   return "unknown";
 }
 
 const char* to_string(StaleSensor s) {
   switch (s) {
-    case StaleSensor::kNone: return "none";
-    case StaleSensor::kLidar: return "lidar";
-    case StaleSensor::kImu: return "imu";
-    case StaleSensor::kPose: return "pose";
+    case StaleSensor::kNone:
+      return "none";
+    case StaleSensor::kLidar:
+      return "lidar";
+    case StaleSensor::kImu:
+      return "imu";
+    case StaleSensor::kPose:
+      return "pose";
   }
   return "unknown";
 }

@@ -43,12 +43,10 @@ inline void filter_block_body(Block& b, std::uint32_t n, const BlockConstants& k
     const float up = rx * k.up[0] + ry * k.up[1] + rz * k.up[2];
     const float rxy2 = r2 - up * up;
     const float along = rx * k.h[0] + ry * k.h[1] + rz * k.h[2];
-    const std::uint32_t in_cone = static_cast<std::uint32_t>(along > 0.0F) &
-                                  static_cast<std::uint32_t>(along * along >= f.cos2_h * rxy2) &
-                                  static_cast<std::uint32_t>(up * up <= f.tan2_v * rxy2) &
-                                  static_cast<std::uint32_t>(r2 >= f.range_min2) &
-                                  static_cast<std::uint32_t>(r2 <= f.range_max2) &
-                                  static_cast<std::uint32_t>(up >= f.ground_floor_m);
+    const std::uint32_t in_cone =
+        static_cast<std::uint32_t>(along > 0.0F) & static_cast<std::uint32_t>(along * along >= f.cos2_h * rxy2) &
+        static_cast<std::uint32_t>(up * up <= f.tan2_v * rxy2) & static_cast<std::uint32_t>(r2 >= f.range_min2) &
+        static_cast<std::uint32_t>(r2 <= f.range_max2) & static_cast<std::uint32_t>(up >= f.ground_floor_m);
     const std::uint32_t keep = is_finite & (keep_all | in_cone);
     b.finite[i] = is_finite;
     b.keep[i] = 0U - keep;
@@ -58,7 +56,9 @@ inline void filter_block_body(Block& b, std::uint32_t n, const BlockConstants& k
 // The same loop compiled twice: for the baseline x86-64 (SSE2) and for AVX2, picked at run time
 // (the NUC has AVX2; the build targets the baseline). Without contraction (-std=c++20 keeps
 // -ffp-contract=off) both give identical results.
-void filter_block_generic(Block& b, std::uint32_t n, const BlockConstants& k) { filter_block_body(b, n, k); }
+void filter_block_generic(Block& b, std::uint32_t n, const BlockConstants& k) {
+  filter_block_body(b, n, k);
+}
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SAFLIP_FILTER_AVX2 1
 __attribute__((target("avx2"))) void filter_block_avx2(Block& b, std::uint32_t n, const BlockConstants& k) {
@@ -98,8 +98,8 @@ SurfaceFilter SurfaceFilter::from(const FilterParams& f, const ViewParams& v) {
   s.tan2_v = static_cast<float>(tan_v * tan_v);
   s.range_min2 = static_cast<float>(f.range_min_m * f.range_min_m);
   s.range_max2 = static_cast<float>(f.range_max_m * f.range_max_m);
-  s.ground_floor_m = f.ground_band_m > 0.0 ? static_cast<float>(-f.ground_band_m)
-                                           : -std::numeric_limits<float>::infinity();
+  s.ground_floor_m =
+      f.ground_band_m > 0.0 ? static_cast<float>(-f.ground_band_m) : -std::numeric_limits<float>::infinity();
   return s;
 }
 
@@ -117,9 +117,9 @@ bool ScanProcessor::init(std::uint32_t max_points) {
   return true;
 }
 
-bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std::uint32_t rings,
-                            std::uint32_t columns, const Transform& T_map_sensor, const ViewPose& vehicle,
-                            const ViewParams& view, const FilterParams& filter) {
+bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std::uint32_t rings, std::uint32_t columns,
+                            const Transform& T_map_sensor, const ViewPose& vehicle, const ViewParams& view,
+                            const FilterParams& filter) {
   const std::uint64_t n = static_cast<std::uint64_t>(rings) * columns;
   if (capacity_ == 0 || n == 0 || n > capacity_ || points_sensor.size() != n) {
     size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = 0;

@@ -31,7 +31,9 @@ using nlohmann::json;
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int /*sig*/) { g_stop = 1; }
+void on_signal(int /*sig*/) {
+  g_stop = 1;
+}
 
 template <std::size_t N>
 json floats(const std::array<float, N>& v, std::size_t n = N) {
@@ -42,7 +44,9 @@ json floats(const std::array<float, N>& v, std::size_t n = N) {
   return a;
 }
 
-json cov(const dc::AhrsSolution::Covariance& c) { return floats(c.values, c.len); }
+json cov(const dc::AhrsSolution::Covariance& c) {
+  return floats(c.values, c.len);
+}
 
 // Reads `key` of `obj` as T, or throws naming the key and what was expected.
 template <typename T>
@@ -108,7 +112,9 @@ void install_stop_handlers() {
   std::signal(SIGTERM, on_signal);
 }
 
-bool stop_requested() { return g_stop != 0; }
+bool stop_requested() {
+  return g_stop != 0;
+}
 
 void wait_socket(const drivers::can::SocketCan& bus, int timeout_ms, bool out) {
   if (bus.fd() < 0) {
@@ -122,10 +128,14 @@ void wait_socket(const drivers::can::SocketCan& bus, int timeout_ms, bool out) {
 
 std::optional<std::string> type_name(std::uint16_t id) {
   switch (id) {
-    case dc::NodeStatus::kId: return "uavcan.protocol.NodeStatus";
-    case dc::RawImu::kId: return "uavcan.equipment.ahrs.RawIMU";
-    case dc::AhrsSolution::kId: return "uavcan.equipment.ahrs.Solution";
-    default: return std::nullopt;
+    case dc::NodeStatus::kId:
+      return "uavcan.protocol.NodeStatus";
+    case dc::RawImu::kId:
+      return "uavcan.equipment.ahrs.RawIMU";
+    case dc::AhrsSolution::kId:
+      return "uavcan.equipment.ahrs.Solution";
+    default:
+      return std::nullopt;
   }
 }
 
@@ -136,7 +146,10 @@ std::optional<json> transfer_to_json(const dc::RxTransfer& t) {
     if (!dc::decode(t.payload, m)) {
       return std::nullopt;
     }
-    fields = {{"uptime_sec", m.uptime_sec}, {"health", m.health}, {"mode", m.mode}, {"sub_mode", m.sub_mode},
+    fields = {{"uptime_sec", m.uptime_sec},
+              {"health", m.health},
+              {"mode", m.mode},
+              {"sub_mode", m.sub_mode},
               {"vendor_specific_status_code", m.vendor_specific_status_code}};
   } else if (t.data_type_id == dc::RawImu::kId) {
     dc::RawImu m;
@@ -165,9 +178,13 @@ std::optional<json> transfer_to_json(const dc::RxTransfer& t) {
   } else {
     return std::nullopt;
   }
-  return json{{"type", *type_name(t.data_type_id)}, {"data_type_id", t.data_type_id},
-              {"source_node_id", t.source_node_id}, {"transfer_id", t.transfer_id},
-              {"priority", t.priority}, {"t_ns", t.t_ns}, {"fields", fields}};
+  return json{{"type", *type_name(t.data_type_id)},
+              {"data_type_id", t.data_type_id},
+              {"source_node_id", t.source_node_id},
+              {"transfer_id", t.transfer_id},
+              {"priority", t.priority},
+              {"t_ns", t.t_ns},
+              {"fields", fields}};
 }
 
 std::size_t encode_fields(const std::string& type, const json& f, std::uint8_t* payload, std::size_t capacity,
@@ -192,9 +209,8 @@ std::size_t encode_fields(const std::string& type, const json& f, std::uint8_t* 
     get_floats(f, "rate_gyro_integral", m.rate_gyro_integral, true);
     get_floats(f, "accelerometer_latest", m.accelerometer_latest, true);
     get_floats(f, "accelerometer_integral", m.accelerometer_integral, true);
-    m.covariance_len = f.contains("covariance")
-                           ? static_cast<std::uint8_t>(get_floats(f, "covariance", m.covariance, false))
-                           : 0;
+    m.covariance_len =
+        f.contains("covariance") ? static_cast<std::uint8_t>(get_floats(f, "covariance", m.covariance, false)) : 0;
     len = dc::encode(m, out);
     data_type_id = dc::RawImu::kId;
     crc_seed = dc::crc_seed(dc::RawImu::kSignature);

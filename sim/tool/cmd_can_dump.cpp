@@ -25,8 +25,10 @@ void print_summary(const dc::Reassembler& rx, std::uint64_t decode_failed, const
     dropped[dc::drop_reason_name(static_cast<dc::DropReason>(i))] = rx.dropped(static_cast<dc::DropReason>(i));
   }
   dropped["decode_failed"] = decode_failed;
-  const json summary = {{"transfers", rx.transfers()}, {"dropped", dropped},
-                        {"kernel_dropped", h.rx_kernel_dropped}, {"frames", h.rx_frames}};
+  const json summary = {{"transfers", rx.transfers()},
+                        {"dropped", dropped},
+                        {"kernel_dropped", h.rx_kernel_dropped},
+                        {"frames", h.rx_frames}};
   if (as_json) {
     std::cerr << json{{"summary", summary}}.dump() << "\n";
   } else {

@@ -100,8 +100,9 @@ void add_send_command(CLI::App& can, int& exit_code) {
   auto opt = std::make_shared<SendOptions>();
   auto* cmd = can.add_subcommand("send", "Encode DroneCAN messages from JSON lines and transmit them");
   cmd->add_option("--iface", opt->iface, "SocketCAN interface, e.g. vcan0")->required();
-  cmd->add_option("--file", opt->file,
-                  "JSON lines: {type, source_node_id, priority, transfer_id, fields} as `saflip can dump --json` prints")
+  cmd->add_option(
+         "--file", opt->file,
+         "JSON lines: {type, source_node_id, priority, transfer_id, fields} as `saflip can dump --json` prints")
       ->required();
   cmd->callback([opt, &exit_code] { exit_code = run_send(*opt); });
 }

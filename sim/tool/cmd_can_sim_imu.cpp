@@ -2,9 +2,9 @@
 // profile and NodeStatus once a second, through a fault injector (drop, corrupt, reorder frames).
 #include <array>
 #include <ctime>
+#include <iostream>
 #include <map>
 #include <optional>
-#include <iostream>
 #include <random>
 
 #include "cmd_can.hpp"
@@ -48,7 +48,8 @@ class FaultyBus final : public hal::CanBus {
     if (chance(opt_.corrupt) && f.len > 1) {
       // Damage a data byte, never the tail: the frame still looks like DroneCAN.
       const auto byte = std::uniform_int_distribution<int>(0, f.len - 2)(rng_);
-      f.data[static_cast<std::size_t>(byte)] ^= static_cast<std::uint8_t>(1U << std::uniform_int_distribution<int>(0, 7)(rng_));
+      f.data[static_cast<std::size_t>(byte)] ^=
+          static_cast<std::uint8_t>(1U << std::uniform_int_distribution<int>(0, 7)(rng_));
       ++stats_["corrupted"];
     }
     if (!held_ && chance(opt_.reorder)) {
@@ -87,8 +88,8 @@ class FaultyBus final : public hal::CanBus {
   const SimImuOptions& opt_;
   std::mt19937_64 rng_;
   std::optional<hal::CanFrame> held_;
-  std::map<std::string, std::uint64_t> stats_{{"frames_sent", 0}, {"dropped", 0}, {"corrupted", 0}, {"reordered", 0},
-                                               {"bus_full", 0}, {"send_errors", 0}};
+  std::map<std::string, std::uint64_t> stats_{{"frames_sent", 0}, {"dropped", 0},  {"corrupted", 0},
+                                              {"reordered", 0},   {"bus_full", 0}, {"send_errors", 0}};
 };
 
 std::array<float, 3> to_f32(const Eigen::Vector3d& v) {
@@ -167,17 +168,21 @@ int run_sim_imu(const SimImuOptions& opt) {
 
 void add_sim_imu_command(CLI::App& can, int& exit_code) {
   auto opt = std::make_shared<SimImuOptions>();
-  auto* cmd = can.add_subcommand("sim-imu", "Simulated DroneCAN IMU node: RawIMU from a motion profile, NodeStatus, faults");
+  auto* cmd =
+      can.add_subcommand("sim-imu", "Simulated DroneCAN IMU node: RawIMU from a motion profile, NodeStatus, faults");
   cmd->add_option("--iface", opt->iface, "SocketCAN interface, e.g. vcan0")->required();
   cmd->add_option("--node", opt->node, "DroneCAN node id of the IMU (1..127; avoid 126/127, kept for tools)")
-      ->required()->check(CLI::Range(1, 127));
+      ->required()
+      ->check(CLI::Range(1, 127));
   cmd->add_option("--rate", opt->rate_hz, "RawIMU rate in Hz (1..1000)")->required()->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--profile", opt->profile,
                   "CSV t_s,omega_x,omega_y,omega_z,f_x,f_y,f_z (body FLU, rad/s, m/s^2); repeats, locked to "
                   "CLOCK_MONOTONIC. Default: a built-in 4 s loop");
   cmd->add_option("--drop", opt->drop, "Probability of dropping each frame")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--corrupt", opt->corrupt, "Probability of flipping a bit in each frame")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--reorder", opt->reorder, "Probability of swapping a frame with the next")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--corrupt", opt->corrupt, "Probability of flipping a bit in each frame")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--reorder", opt->reorder, "Probability of swapping a frame with the next")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--stop-after", opt->stop_after_s, "Stop after S seconds (default: until SIGINT/SIGTERM)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opt->seed, "Seed of the fault injector (reproducible runs)");

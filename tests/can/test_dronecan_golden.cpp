@@ -131,8 +131,7 @@ void check_case(const json& c) {
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_TRUE(frames[i].extended);
     EXPECT_EQ(frames[i].id, std::stoul(want[i].at("id_hex").get<std::string>(), nullptr, 16)) << "frame " << i;
-    EXPECT_EQ(to_hex(frames[i].data.data(), frames[i].len), want[i].at("data_hex").get<std::string>())
-        << "frame " << i;
+    EXPECT_EQ(to_hex(frames[i].data.data(), frames[i].len), want[i].at("data_hex").get<std::string>()) << "frame " << i;
   }
 
   // Decode: pydronecan's frames -> reassembly -> fields.
@@ -207,7 +206,8 @@ TEST(DroneCanGolden, GivenFloat16EncodeTable_WhenConverted_ThenRawAndSaturatedCo
     const auto bits = static_cast<std::uint32_t>(std::stoul(r.at("f32_hex").get<std::string>(), nullptr, 16));
     const float v = std::bit_cast<float>(bits);
     EXPECT_EQ(dc::f16_from_f32(v), std::stoul(r.at("f16_hex").get<std::string>(), nullptr, 16)) << r.at("label");
-    EXPECT_EQ(dc::f16_from_f32_saturated(v), std::stoul(r.at("f16_hex_saturated_field").get<std::string>(), nullptr, 16))
+    EXPECT_EQ(dc::f16_from_f32_saturated(v),
+              std::stoul(r.at("f16_hex_saturated_field").get<std::string>(), nullptr, 16))
         << r.at("label");
   }
 }

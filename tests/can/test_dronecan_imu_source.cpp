@@ -6,8 +6,8 @@
 #include <deque>
 #include <vector>
 
-#include "saflip/dronecan/crc.hpp"
 #include "saflip/can_imu/dronecan_imu_source.hpp"
+#include "saflip/dronecan/crc.hpp"
 #include "saflip/dronecan/transport.hpp"
 #include "saflip/test/alloc_guard.hpp"
 
@@ -59,8 +59,8 @@ void publish(FakeBus& bus, const Msg& m, std::uint8_t node, std::uint8_t tid, st
 
 dc::RawImu imu_frd() {
   dc::RawImu m;
-  m.rate_gyro_latest = {0.5F, 0.25F, -1.0F};       // FRD
-  m.accelerometer_latest = {1.0F, 2.0F, -9.75F};   // FRD: level, specific force points up
+  m.rate_gyro_latest = {0.5F, 0.25F, -1.0F};      // FRD
+  m.accelerometer_latest = {1.0F, 2.0F, -9.75F};  // FRD: level, specific force points up
   return m;
 }
 

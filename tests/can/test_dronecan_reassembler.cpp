@@ -25,7 +25,9 @@ const nlohmann::json& golden_case(const std::string& name) {
   return none;
 }
 
-std::vector<CanFrame> raw_imu_frames() { return saflip::test::can::golden_frames(golden_case("raw_imu_no_covariance")); }
+std::vector<CanFrame> raw_imu_frames() {
+  return saflip::test::can::golden_frames(golden_case("raw_imu_no_covariance"));
+}
 
 dc::Reassembler make_rx() {
   dc::Reassembler rx;

@@ -62,11 +62,11 @@ TEST(SocketCanFrames, GivenMalformedInput_WhenConverted_ThenRejected) {
   k = canfd_frame{};
   k.len = 9;
   CanFrame out;
-  EXPECT_FALSE(sc::from_kernel(k, CAN_MTU, out));   // classic with 9 bytes
+  EXPECT_FALSE(sc::from_kernel(k, CAN_MTU, out));  // classic with 9 bytes
   k.len = 8;
-  EXPECT_FALSE(sc::from_kernel(k, 20, out));        // neither MTU
+  EXPECT_FALSE(sc::from_kernel(k, 20, out));  // neither MTU
   k.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
-  EXPECT_FALSE(sc::from_kernel(k, CAN_MTU, out));   // error frames are not data
+  EXPECT_FALSE(sc::from_kernel(k, CAN_MTU, out));  // error frames are not data
 }
 
 TEST(SocketCanErrors, GivenErrorFrames_WhenApplied_ThenStateAndCountersFollow) {

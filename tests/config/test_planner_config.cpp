@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <string>
-#include <unistd.h>
 
 #include "saflip/config/planner_config.hpp"
 
@@ -100,26 +100,38 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"missing version", "planner: {d_view_m: 20}\n", {"missing required key 'version'", "version: 1"}},
         BadCase{"wrong version", "version: 2\n", {"'version'", "[1, 1]", "got 2"}},
         BadCase{"unknown top key", "version: 1\nplaner: {}\n", {"p.yaml:2", "'planer'", "unknown key", "planner"}},
-        BadCase{"unknown nested key", "version: 1\nplanner:\n  d_veiw_m: 20\n", {"p.yaml:3", "'planner.d_veiw_m'", "d_view_m"}},
-        BadCase{"wrong type", "version: 1\nplanner: {gamma_h: high}\n", {"'planner.gamma_h'", "a number in (0, 1)", "'high'"}},
+        BadCase{"unknown nested key",
+                "version: 1\nplanner:\n  d_veiw_m: 20\n",
+                {"p.yaml:3", "'planner.d_veiw_m'", "d_view_m"}},
+        BadCase{"wrong type",
+                "version: 1\nplanner: {gamma_h: high}\n",
+                {"'planner.gamma_h'", "a number in (0, 1)", "'high'"}},
         BadCase{"list for a number", "version: 1\nplanner: {d_view_m: [1, 2]}\n", {"'planner.d_view_m'", "a list"}},
         BadCase{"gamma = 1", "version: 1\nplanner: {gamma_v: 1.0}\n", {"'planner.gamma_v'", "(0, 1)", "got 1.0"}},
         BadCase{"gamma = 0", "version: 1\nplanner: {gamma_h: 0}\n", {"'planner.gamma_h'", "(0, 1)"}},
-        BadCase{"N < 1", "version: 1\nplanner: {horizon: 0}\n", {"'planner.horizon'", "an integer in [1, 64]", "got 0"}},
+        BadCase{
+            "N < 1", "version: 1\nplanner: {horizon: 0}\n", {"'planner.horizon'", "an integer in [1, 64]", "got 0"}},
         BadCase{"N not an integer", "version: 1\nplanner: {horizon: 2.5}\n", {"'planner.horizon'", "integer"}},
-        BadCase{"d_view <= clearance", "version: 1\nplanner: {d_view_m: 5}\n",
+        BadCase{"d_view <= clearance",
+                "version: 1\nplanner: {d_view_m: 5}\n",
                 {"'planner.d_view_m'", "greater than safety.clearance_min_m (5)", "got 5"}},
-        BadCase{"d_view <= raised clearance", "version: 1\nsafety: {clearance_min_m: 25}\n",
+        BadCase{"d_view <= raised clearance",
+                "version: 1\nsafety: {clearance_min_m: 25}\n",
                 {"'planner.d_view_m'", "greater than safety.clearance_min_m (25)"}},
-        BadCase{"bad filter mode", "version: 1\nfilter: {mode: cylinder}\n", {"'filter.mode'", "none, cone", "'cylinder'"}},
-        BadCase{"range order", "version: 1\nfilter: {range_min_m: 50, range_max_m: 40}\n",
+        BadCase{
+            "bad filter mode", "version: 1\nfilter: {mode: cylinder}\n", {"'filter.mode'", "none, cone", "'cylinder'"}},
+        BadCase{"range order",
+                "version: 1\nfilter: {range_min_m: 50, range_max_m: 40}\n",
                 {"'filter.range_max_m'", "greater than filter.range_min_m"}},
-        BadCase{"negative age", "version: 1\nsafety: {pose_max_age_s: -1}\n", {"'safety.pose_max_age_s'", "(0, 86400]"}},
+        BadCase{
+            "negative age", "version: 1\nsafety: {pose_max_age_s: -1}\n", {"'safety.pose_max_age_s'", "(0, 86400]"}},
         BadCase{"nan", "version: 1\nsafety: {step_max_m: .nan}\n", {"'safety.step_max_m'"}},
         BadCase{"duplicate key", "version: 1\nplanner: {horizon: 5, horizon: 6}\n", {"'planner.horizon'", "twice"}},
-        BadCase{"polygon too short", "version: 1\ngeofence: {polygon: [[0, 0], [1, 1]]}\n",
+        BadCase{"polygon too short",
+                "version: 1\ngeofence: {polygon: [[0, 0], [1, 1]]}\n",
                 {"'geofence.polygon'", "3..32"}},
-        BadCase{"polygon entry", "version: 1\ngeofence: {polygon: [[0, 0], [1, x], [2, 2]]}\n",
+        BadCase{"polygon entry",
+                "version: 1\ngeofence: {polygon: [[0, 0], [1, x], [2, 2]]}\n",
                 {"'geofence.polygon[1]'", "finite number", "'x'"}},
         BadCase{"z band", "version: 1\ngeofence: {z_min_m: 10, z_max_m: 0}\n", {"'geofence.z_max_m'", "z_min_m"}},
         BadCase{"bad waypoint", "version: 1\nwaypoints: [[1, 2]]\n", {"'waypoints[0]'", "3 numbers"}},

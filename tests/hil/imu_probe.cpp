@@ -5,9 +5,9 @@
 //   - lost transfers are counted (and none without faults);
 //   - after the device stops, staleness is reported within the configured limit.
 // Prints one JSON report and exits 0 when every check passes, 1 otherwise, 2 on bad flags.
+#include <poll.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <poll.h>
 
 #include <array>
 #include <cmath>
@@ -111,8 +111,8 @@ int main(int argc, char** argv) {
   }
   const auto stale_ns = static_cast<std::int64_t>(stale_limit_s * 1e9);
   const auto latency_ns = static_cast<std::int64_t>(latency_s * 1e9);
-  dc::DroneCanImuSource src(bus, {.imu_node_id = static_cast<std::uint8_t>(node), .stale_after_ns = stale_ns,
-                                  .own_node_id = 100}, now_ns());
+  dc::DroneCanImuSource src(
+      bus, {.imu_node_id = static_cast<std::uint8_t>(node), .stale_after_ns = stale_ns, .own_node_id = 100}, now_ns());
   std::array<hal::ImuSample, 64> buf{};
   const auto wait = [&bus](int ms) {
     pollfd p{bus.fd(), POLLIN, 0};
@@ -177,9 +177,15 @@ int main(int argc, char** argv) {
   const double survival = std::pow(1.0 - drop, frames_per_transfer);
   const double rate = static_cast<double>(samples) / measured_s;
   const double loss = got + lost > 0 ? lost / (got + lost) : 1.0;
-  report["window"] = {{"samples", samples}, {"rate_hz", rate}, {"expected_rate_hz", rate_hz * survival},
-                      {"lost_transfers", lost}, {"loss_fraction", loss}, {"expected_loss_fraction", 1.0 - survival},
-                      {"max_error", max_err}, {"mismatches", mismatches}, {"unhealthy_polls", unhealthy},
+  report["window"] = {{"samples", samples},
+                      {"rate_hz", rate},
+                      {"expected_rate_hz", rate_hz * survival},
+                      {"lost_transfers", lost},
+                      {"loss_fraction", loss},
+                      {"expected_loss_fraction", 1.0 - survival},
+                      {"max_error", max_err},
+                      {"mismatches", mismatches},
+                      {"unhealthy_polls", unhealthy},
                       {"reassembly_drops", src.reassembler().dropped_total()}};
   check("values_match_profile", samples > 0 && mismatches == 0);
   // Every transfer of the window is either delivered or counted lost: the delivered rate is the

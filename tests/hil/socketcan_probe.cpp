@@ -45,7 +45,9 @@ void sleep_ms(int ms) {
   nanosleep(&ts, nullptr);
 }
 
-bool sh(const std::string& cmd) { return std::system(cmd.c_str()) == 0; }
+bool sh(const std::string& cmd) {
+  return std::system(cmd.c_str()) == 0;
+}
 
 // Receives until `n` frames arrived or `ms` passed.
 int receive_n(sc::SocketCan& bus, std::span<CanFrame> out, int n, int ms = 1000) {
@@ -72,7 +74,9 @@ CanFrame frame(std::uint32_t id, bool ext, std::uint8_t len, bool fd = false) {
   return f;
 }
 
-bool open_ok(sc::SocketCan& bus) { return bus.open(g_iface) == sc::OpenResult::kOk; }
+bool open_ok(sc::SocketCan& bus) {
+  return bus.open(g_iface) == sc::OpenResult::kOk;
+}
 
 void classic_fd_timestamps() {
   sc::SocketCan tx;
@@ -93,8 +97,8 @@ void classic_fd_timestamps() {
     check("classic_intact", got[0].id == 0x1001552A && got[0].extended && !got[0].fd && got[0].len == 8 &&
                                 got[0].data == frame(0x1001552A, true, 8).data);
     check("fd_intact", got[1].fd && got[1].len == 64 && got[1].data == frame(0x123, false, 64, true).data);
-    check("timestamps_monotonic_in_window", got[0].t_ns >= before - 1'000'000 && got[0].t_ns <= after &&
-                                                got[1].t_ns >= got[0].t_ns,
+    check("timestamps_monotonic_in_window",
+          got[0].t_ns >= before - 1'000'000 && got[0].t_ns <= after && got[1].t_ns >= got[0].t_ns,
           std::to_string(got[0].t_ns - before) + " ns after send");
   }
   CanFrame bad = frame(0x123, false, 13, true);
@@ -171,7 +175,8 @@ void kernel_drops() {
   sent += tx.send(frame(0x101, false, 8)) == 1 ? 1 : 0;
   n += receive_n(rx, got, 1, 200);
   const auto dropped = rx.health().rx_kernel_dropped;
-  check("kernel_drops_counted", dropped > 0 && static_cast<std::uint64_t>(n) + dropped == static_cast<std::uint64_t>(sent),
+  check("kernel_drops_counted",
+        dropped > 0 && static_cast<std::uint64_t>(n) + dropped == static_cast<std::uint64_t>(sent),
         "sent " + std::to_string(sent) + " received " + std::to_string(n) + " dropped " + std::to_string(dropped));
 }
 
@@ -230,8 +235,9 @@ void enobufs() {
   }
   const double ms = static_cast<double>(now_ns() - t0) / 1e6;
   const auto h = tx.health();
-  check("enobufs_refused_and_counted", refused > 0 && h.tx_would_block == static_cast<std::uint64_t>(refused) &&
-                                          h.tx_enobufs_retries == 2U * static_cast<std::uint64_t>(refused),
+  check("enobufs_refused_and_counted",
+        refused > 0 && h.tx_would_block == static_cast<std::uint64_t>(refused) &&
+            h.tx_enobufs_retries == 2U * static_cast<std::uint64_t>(refused),
         "sent " + std::to_string(sent) + " refused " + std::to_string(refused) + " in " + std::to_string(ms) + " ms");
   check("enobufs_bounded_wait", ms < 50.0 * 3 * 2 + 100);  // never more than retries x wait per frame
   (void)sh("tc qdisc del dev " + g_iface + " root");
@@ -254,8 +260,8 @@ void reopen() {
       (void)tx.send(frame(0x300, false, 2));
       ok = receive_n(rx, got, 1, 20) == 1;
     }
-    check(what, ok, "reopens rx=" + std::to_string(rx.health().reopen_count) + " tx=" +
-                        std::to_string(tx.health().reopen_count));
+    check(what, ok,
+          "reopens rx=" + std::to_string(rx.health().reopen_count) + " tx=" + std::to_string(tx.health().reopen_count));
   };
   flows("flows_before");
   (void)sh("ip link set " + g_iface + " down");
@@ -264,7 +270,8 @@ void reopen() {
   check("down_reported", r < 0 && rx.health().state == CanBusState::kDown, std::to_string(r));
   (void)sh("ip link set " + g_iface + " up");
   flows("flows_after_down_up");
-  (void)sh("ip link del " + g_iface + " && ip link add dev " + g_iface + " type vcan && ip link set " + g_iface + " up");
+  (void)sh("ip link del " + g_iface + " && ip link add dev " + g_iface + " type vcan && ip link set " + g_iface +
+           " up");
   flows("flows_after_delete_and_recreate");
   check("reopened_once", rx.health().reopen_count == 1 && tx.health().reopen_count == 1);
 }

@@ -49,7 +49,9 @@ Scene single_point(const Eigen::Vector3f& p) {
   return s;
 }
 
-Scene no_return() { return single_point(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN())); }
+Scene no_return() {
+  return single_point(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+}
 
 Scene join(const Scene& a, const Scene& b) {
   Scene s;
@@ -116,13 +118,12 @@ Flight fly(core::Planner& planner, const Scene& scene, const core::ViewPose& sta
 }
 
 int count_events(const Flight& f, core::EventReason r) {
-  return static_cast<int>(std::count_if(f.events.begin(), f.events.end(),
-                                        [r](const core::MissionEvent& e) { return e.reason == r; }));
+  return static_cast<int>(
+      std::count_if(f.events.begin(), f.events.end(), [r](const core::MissionEvent& e) { return e.reason == r; }));
 }
 int count_events(const Flight& f, core::EventReason r, core::MissionState s) {
-  return static_cast<int>(std::count_if(f.events.begin(), f.events.end(), [r, s](const core::MissionEvent& e) {
-    return e.reason == r && e.state == s;
-  }));
+  return static_cast<int>(std::count_if(f.events.begin(), f.events.end(),
+                                        [r, s](const core::MissionEvent& e) { return e.reason == r && e.state == s; }));
 }
 
 }  // namespace saflip::test

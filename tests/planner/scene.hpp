@@ -53,9 +53,9 @@ Eigen::Vector3d brute_nearest(const Scene& s, const Eigen::Vector3d& q);
 /// What an ideal-vehicle run saw.
 struct Flight {
   std::vector<core::MissionEvent> events;
-  std::vector<core::ViewPose> path;            // vehicle pose at each cycle, start included
-  std::vector<double> inspect_distance_m;      // d at the vehicle, every INSPECT cycle that flew
-  std::vector<core::MissionOutput> outputs;    // every cycle's output
+  std::vector<core::ViewPose> path;          // vehicle pose at each cycle, start included
+  std::vector<double> inspect_distance_m;    // d at the vehicle, every INSPECT cycle that flew
+  std::vector<core::MissionOutput> outputs;  // every cycle's output
   core::MissionState final_state = core::MissionState::kIdle;
   int cycles = 0;
 };

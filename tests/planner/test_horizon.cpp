@@ -122,9 +122,9 @@ TEST(Horizon, GivenLandmarkRule_WhenTheHorizonReachesTheLandmark_ThenLaterStepsH
   p.horizon = 10;
   const Vector3d landmark(20.0, 12.0, 0.0);
   Horizon h;
-  ASSERT_EQ(core::plan_horizon(long_wall().source(), ViewPose{Vector3d::Zero(), 0.0}, SignRule::toward(landmark, 0.0),
-                               p, h),
-            StepStatus::kOk);
+  ASSERT_EQ(
+      core::plan_horizon(long_wall().source(), ViewPose{Vector3d::Zero(), 0.0}, SignRule::toward(landmark, 0.0), p, h),
+      StepStatus::kOk);
   // d_hov = 5.54 m at 20 m: +5.54, +11.08, then within half a step -> signs 0 from then on.
   EXPECT_EQ(h.steps[0].decision.signs.h, 1);
   EXPECT_EQ(h.steps[1].decision.signs.h, 1);

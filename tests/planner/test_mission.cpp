@@ -47,7 +47,8 @@ MissionRoute two_rows() {
   return route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -10), Vector3d(20, 0, -10)});
 }
 
-TEST(Mission, GivenPlaneWallWithFourLandmarksOnTwoRows_WhenFlown_ThenSweepsOneVerticalSwitchLandmarksInOrderReturnDone) {
+TEST(Mission,
+     GivenPlaneWallWithFourLandmarksOnTwoRows_WhenFlown_ThenSweepsOneVerticalSwitchLandmarksInOrderReturnDone) {
   const test::Scene wall = test::plane_x(20.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);
   auto planner = std::make_unique<Planner>();
   init(*planner, PlannerParams{}, two_rows(), wall);
@@ -179,13 +180,13 @@ TEST(Mission, GivenGapAndHoldThenResume_WhenTheSurfaceComesBack_ThenTheMissionRe
   const test::Scene& s = *gap_then_filled(0);
   auto planner = std::make_unique<Planner>();
   // Sized for the larger scene: a scan over capacity is refused (and counted) as no surface.
-  init(*planner, gap_params(core::NoSurfaceAction::kHoldThenResume), route({Vector3d(20, 40, 0)}),
-       *gap_then_filled(5));
+  init(*planner, gap_params(core::NoSurfaceAction::kHoldThenResume), route({Vector3d(20, 40, 0)}), *gap_then_filled(5));
   const test::Flight f = test::fly(*planner, s, ViewPose{Vector3d(0, 0, 0), 0.0}, 100, gap_then_filled);
   for (int k = 0; k < 5; ++k) {
     EXPECT_EQ(f.outputs[static_cast<std::size_t>(k)].state, MissionState::kHold) << k;
   }
-  EXPECT_EQ(f.outputs[5].state, MissionState::kTransit) << core::to_string(f.outputs[5].verdict.reason) << " " << core::to_string(f.outputs[5].surface);
+  EXPECT_EQ(f.outputs[5].state, MissionState::kTransit)
+      << core::to_string(f.outputs[5].verdict.reason) << " " << core::to_string(f.outputs[5].surface);
   const auto r = reasons(f);
   ASSERT_GE(r.size(), 3U);
   EXPECT_EQ(r[1], EventReason::kNoSurface);
@@ -228,8 +229,7 @@ TEST(Mission, GivenAPoleBehindTheVehicleNearTheSweep_WhenPlanning_ThenClearanceV
   const test::Scene no_pole = test::plane_x(20.0F, -40.0F, 80.0F, -10.0F, 10.0F, 0.5F);
   auto clean = std::make_unique<Planner>();
   init(*clean, p, route({Vector3d(20, 40, 0)}), no_pole);
-  EXPECT_EQ(test::fly(*clean, no_pole, ViewPose{Vector3d(0, -20, 0), 0.0}, 1).outputs[0].state,
-            MissionState::kTransit);
+  EXPECT_EQ(test::fly(*clean, no_pole, ViewPose{Vector3d(0, -20, 0), 0.0}, 1).outputs[0].state, MissionState::kTransit);
 }
 
 TEST(Mission, GivenStalePose_WhenPlanning_ThenHoldThenResumeWhenFreshThenReturnAfterTimeout) {

@@ -20,7 +20,9 @@ struct CliRun {
   std::string err;
 };
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
 
 CliRun saflip_plan(const test::TempDir& dir, const std::string& args) {
   const std::string err_file = dir.file("stderr.txt");
@@ -149,7 +151,8 @@ TEST_F(PlanCli, GivenBadInput_WhenPlanning_ThenExitCode2AndAMessageNamingIt) {
   const std::string good = wall("w.ply", test::ply_binary(test::wall_25m_points(), false));
   const std::string bin = test::ply_binary(test::wall_25m_points(), false);
   const std::string truncated = wall("t.ply", bin.substr(0, bin.size() - 5));
-  const std::string junk = wall("j.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 x\n");
+  const std::string junk =
+      wall("j.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 x\n");
   const std::string bad_yaml = dir.file("bad.yaml");
   std::ofstream(bad_yaml) << "version: 1\nplanner: {gamma_h: 1.5}\n";
   struct Case {

@@ -21,7 +21,7 @@ sim::PointCloud parse_ok(const std::string& bytes) {
   std::string error;
   const std::span<const std::uint8_t> b(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   const bool ok = sim::detect_cloud_format(b) == sim::CloudFormat::kPly ? sim::parse_ply(b, "f", c, error)
-                                                                         : sim::parse_pcd(b, "f", c, error);
+                                                                        : sim::parse_pcd(b, "f", c, error);
   EXPECT_TRUE(ok) << error;
   return c;
 }
@@ -36,7 +36,9 @@ std::string parse_error(const std::string& bytes, bool ply) {
   return error;
 }
 
-std::string parse_error(const std::string& bytes) { return parse_error(bytes, true); }
+std::string parse_error(const std::string& bytes) {
+  return parse_error(bytes, true);
+}
 
 void expect_sample(const sim::PointCloud& c) {
   const auto s = sample();
@@ -69,7 +71,8 @@ TEST(PointCloudIo, GivenAMeshPly_WhenReading_ThenOnlyTheVerticesAreKept) {
 
 TEST(PointCloudIo, GivenAnOrganisedPcd_WhenReading_ThenWidthAndHeightAreKept) {
   const std::string pcd =
-      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nDATA ascii\n1 0 0\n2 0 0\n3 0 0\nnan nan nan\n";
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nDATA ascii\n1 0 0\n2 0 0\n3 0 0\nnan nan "
+      "nan\n";
   const sim::PointCloud c = parse_ok(pcd);
   EXPECT_EQ(c.width, 2U);
   EXPECT_EQ(c.height, 2U);
@@ -82,13 +85,15 @@ TEST(PointCloudIo, GivenMalformedPly_WhenReading_ThenTheMessageSaysWhat) {
   EXPECT_NE(parse_error(good.substr(0, good.size() - 3), true).find("ends early"), std::string::npos);
   std::string ascii = test::ply_ascii(sample());
   EXPECT_NE(parse_error(ascii.substr(0, ascii.rfind("7 7"))).find("truncated"), std::string::npos);
-  EXPECT_NE(parse_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n", true)
+  EXPECT_NE(parse_error(
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n", true)
                 .find("no scalar property 'z'"),
             std::string::npos);
   EXPECT_NE(parse_error("plx\n", true).find("not a PLY file"), std::string::npos);
   EXPECT_NE(parse_error("ply\nformat binary_middle_endian 1.0\nend_header\n", true).find("unknown format"),
             std::string::npos);
-  EXPECT_NE(parse_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n", true)
+  EXPECT_NE(parse_error(
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n", true)
                 .find("no end_header"),
             std::string::npos);
   EXPECT_NE(parse_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
@@ -120,12 +125,14 @@ TEST(PointCloudIo, GivenAHeaderClaimingBillionsOfPoints_WhenReading_ThenRefusedW
                         true)
                 .find("ends early"),
             std::string::npos);
-  EXPECT_NE(parse_error("VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nHEIGHT 1\nDATA binary\n", false)
-                .find("truncated"),
-            std::string::npos);
+  EXPECT_NE(
+      parse_error("VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nHEIGHT 1\nDATA binary\n", false)
+          .find("truncated"),
+      std::string::npos);
   // An element with no properties and a huge count takes no bytes and no time.
-  const sim::PointCloud c = parse_ok("ply\nformat binary_little_endian 1.0\nelement nothing 18000000000000000000\n"
-                                     "element vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n");
+  const sim::PointCloud c = parse_ok(
+      "ply\nformat binary_little_endian 1.0\nelement nothing 18000000000000000000\n"
+      "element vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n");
   EXPECT_TRUE(c.points.empty());
 }
 
@@ -147,7 +154,8 @@ TEST(PointCloudIo, GivenMalformedPcd_WhenReading_ThenTheMessageSaysWhat) {
   EXPECT_NE(parse_error("VERSION .7\nFIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n", false)
                 .find("F needs 4 or 8"),
             std::string::npos);
-  EXPECT_NE(parse_error("VERSION .7\nFIELDS x y z\nCOLOUR 1\n", false).find("unknown header keyword"), std::string::npos);
+  EXPECT_NE(parse_error("VERSION .7\nFIELDS x y z\nCOLOUR 1\n", false).find("unknown header keyword"),
+            std::string::npos);
 }
 
 TEST(PointCloudIo, GivenFiles_WhenReadingByPath_ThenFormatComesFromTheContent) {

@@ -45,14 +45,16 @@ TEST(Safety, GivenAReferenceInsideClearance_WhenChecking_ThenClearanceVetoNamesT
 
 TEST(Safety, GivenClearanceExactlyAtTheLimit_WhenChecking_ThenPointAtTheRadiusCounts) {
   const std::array<ViewPose, 1> refs{ViewPose{Vector3d(15.0, 0, 0), 0.0}};
-  const core::SafetyVerdict v = core::check_horizon(refs, ViewPose{Vector3d(12, 0, 0), 0}, wall().source(), SafetyParams{});
+  const core::SafetyVerdict v =
+      core::check_horizon(refs, ViewPose{Vector3d(12, 0, 0), 0}, wall().source(), SafetyParams{});
   EXPECT_EQ(v.reason, VetoReason::kClearance);  // distance 5.0 <= clearance 5.0
 }
 
 TEST(Safety, GivenALongStep_WhenChecking_ThenStepVetoWithTheLength) {
   auto refs = refs_along_wall(0.0);
   refs[1].p_map_m.y() = 40.0;  // 35 m from ref 0
-  const core::SafetyVerdict v = core::check_horizon(refs, ViewPose{Vector3d(0, 0, 0), 0}, wall().source(), SafetyParams{});
+  const core::SafetyVerdict v =
+      core::check_horizon(refs, ViewPose{Vector3d(0, 0, 0), 0}, wall().source(), SafetyParams{});
   EXPECT_EQ(v.reason, VetoReason::kStepTooLong);
   EXPECT_EQ(v.step, 1U);
   EXPECT_NEAR(v.value, 35.0, 1e-9);

@@ -19,8 +19,12 @@ using Eigen::Vector3d;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-double expected_d_hov(double d) { return 2.0 * std::tan(69.4 * kDeg / 2.0) * d * (1.0 - 0.8); }
-double expected_d_vov(double d) { return 2.0 * std::tan(45.0 * kDeg / 2.0) * d * (1.0 - 0.8); }
+double expected_d_hov(double d) {
+  return 2.0 * std::tan(69.4 * kDeg / 2.0) * d * (1.0 - 0.8);
+}
+double expected_d_vov(double d) {
+  return 2.0 * std::tan(45.0 * kDeg / 2.0) * d * (1.0 - 0.8);
+}
 
 void expect_near(const Vector3d& a, const Vector3d& b, double tol) {
   EXPECT_NEAR(a.x(), b.x(), tol);
@@ -98,8 +102,8 @@ TEST(ViewStep, GivenWallAboveVehicle_WhenStepping_ThenNuYFallsBackToHeadingLeftA
   const Vector3d left(-std::sin(yaw), std::cos(yaw), 0.0);
   // A grid point exactly above x_ref too, so that nu'_x is vertical there as well.
   const Vector3d above_ref = Vector3d(0, 0, 10.0) + left * expected_d_hov(10.0);
-  const test::IndexedScene ceiling(
-      test::join(test::plane_z(10.0F, -30.0F, 30.0F, -30.0F, 30.0F, 0.25F), test::single_point(above_ref.cast<float>())));
+  const test::IndexedScene ceiling(test::join(test::plane_z(10.0F, -30.0F, 30.0F, -30.0F, 30.0F, 0.25F),
+                                              test::single_point(above_ref.cast<float>())));
   const ViewPose start{Vector3d::Zero(), yaw};
   const ViewStep s = core::view_step(ceiling.source(), start, nullptr, SignRule::fixed_signs(1, 0), p);
   ASSERT_EQ(s.status, StepStatus::kOk);

@@ -33,12 +33,14 @@ inline bool write_sample_flight(const std::string& path, std::string& error, con
     const core::ViewPose ref{{2.0 * i, -20.0, 10.0}, 1.5};
     ok = ok && log.reference(2 * i * kStep, ref);
     std::vector<core::ViewPose> horizon;
-    for (int k = 1; k <= 5; ++k) horizon.push_back({{2.0 * (i + k), -20.0, 10.0}, 1.5});
+    for (int k = 1; k <= 5; ++k)
+      horizon.push_back({{2.0 * (i + k), -20.0, 10.0}, 1.5});
     ok = ok && log.horizon(2 * i * kStep, horizon);
   }
   for (int s = 0; s < n.scans; ++s) {
     std::vector<Eigen::Vector3f> pts;
-    for (int k = 0; k < 100; ++k) pts.emplace_back(static_cast<float>(k) * 0.1F, 0.0F, 5.0F);
+    for (int k = 0; k < 100; ++k)
+      pts.emplace_back(static_cast<float>(k) * 0.1F, 0.0F, 5.0F);
     pts.emplace_back(std::numeric_limits<float>::quiet_NaN(), 0.0F, 0.0F);  // a no-return
     ok = ok && log.scan(s * 5 * kStep, pts);
   }
@@ -46,7 +48,8 @@ inline bool write_sample_flight(const std::string& path, std::string& error, con
     ok = ok && log.capture(3 * c * kStep, static_cast<std::uint32_t>(c), {{3.0 * c, -20.0, 10.0}, 1.5}, {0, 1, 0, 1});
   }
   const char* states[] = {"IDLE", "TRANSIT", "INSPECT", "RETURN", "DONE"};
-  for (int e = 0; e < n.events; ++e) ok = ok && log.event(e * 3 * kStep, states[e], states[e + 1], "test");
+  for (int e = 0; e < n.events; ++e)
+    ok = ok && log.event(e * 3 * kStep, states[e], states[e + 1], "test");
   if (!ok) {
     error = "a log call failed";
     return false;

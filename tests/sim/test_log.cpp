@@ -18,7 +18,8 @@ namespace {
 
 std::uint64_t le(const std::vector<std::uint8_t>& b, std::size_t at, int n) {
   std::uint64_t v = 0;
-  for (int i = n - 1; i >= 0; --i) v = (v << 8U) | b.at(at + static_cast<std::size_t>(i));
+  for (int i = n - 1; i >= 0; --i)
+    v = (v << 8U) | b.at(at + static_cast<std::size_t>(i));
   return v;
 }
 
@@ -27,7 +28,9 @@ std::vector<std::uint8_t> read_all(const std::string& path) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-std::string temp_file(const char* name) { return (std::filesystem::temp_directory_path() / name).string(); }
+std::string temp_file(const char* name) {
+  return (std::filesystem::temp_directory_path() / name).string();
+}
 
 TEST(Crc32, GivenTheStandardCheckStringThenTheCrcIsCbf43926) {
   const std::string s = "123456789";
@@ -38,8 +41,12 @@ TEST(Crc32, GivenTheStandardCheckStringThenTheCrcIsCbf43926) {
 }
 
 TEST(Base64, GivenTheRfc4648TestVectorsThenTheEncodingsMatch) {
-  const std::map<std::string, std::string> vectors = {{"", ""},         {"f", "Zg=="},     {"fo", "Zm8="},
-                                                      {"foo", "Zm9v"},   {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="},
+  const std::map<std::string, std::string> vectors = {{"", ""},
+                                                      {"f", "Zg=="},
+                                                      {"fo", "Zm8="},
+                                                      {"foo", "Zm9v"},
+                                                      {"foob", "Zm9vYg=="},
+                                                      {"fooba", "Zm9vYmE="},
                                                       {"foobar", "Zm9vYmFy"}};
   for (const auto& [in, out] : vectors) {
     EXPECT_EQ(foxglove::base64({reinterpret_cast<const std::uint8_t*>(in.data()), in.size()}), out) << in;
@@ -48,7 +55,8 @@ TEST(Base64, GivenTheRfc4648TestVectorsThenTheEncodingsMatch) {
 
 TEST(FoxgloveSchemas, GivenEverySchemaThenItIsJsonTitledByItsNameAndBytesAreBase64) {
   using foxglove::Schema;
-  for (Schema s : {Schema::kPoseInFrame, Schema::kPosesInFrame, Schema::kPointCloud, Schema::kSceneUpdate, Schema::kLog}) {
+  for (Schema s :
+       {Schema::kPoseInFrame, Schema::kPosesInFrame, Schema::kPointCloud, Schema::kSceneUpdate, Schema::kLog}) {
     const auto j = nlohmann::json::parse(foxglove::schema_text(s));
     EXPECT_EQ(j["title"], foxglove::schema_name(s));
     EXPECT_EQ(j["type"], "object");
@@ -56,7 +64,8 @@ TEST(FoxgloveSchemas, GivenEverySchemaThenItIsJsonTitledByItsNameAndBytesAreBase
   const auto cloud = nlohmann::json::parse(foxglove::schema_text(Schema::kPointCloud));
   EXPECT_EQ(cloud["properties"]["data"]["contentEncoding"], "base64");
   const auto scene = nlohmann::json::parse(foxglove::schema_text(Schema::kSceneUpdate));
-  EXPECT_EQ(scene["properties"]["entities"]["items"]["properties"]["spheres"]["items"]["title"], "foxglove.SpherePrimitive");
+  EXPECT_EQ(scene["properties"]["entities"]["items"]["properties"]["spheres"]["items"]["title"],
+            "foxglove.SpherePrimitive");
 }
 
 TEST(FoxgloveMessages, GivenAPointCloudWithNoReturnsThenOnlyFinitePointsArePackedAsFloat32) {
@@ -100,7 +109,8 @@ TEST(McapWriter, GivenASampleFlightWhenWalkedRecordByRecordThenEveryLengthAndCrc
       const std::size_t records = body + 32 + comp_len + 8;
       EXPECT_EQ(le(b, body + 32 + comp_len, 8), size);
       EXPECT_EQ(crc32_update(0, {b.data() + records, size}), crc);
-      for (std::size_t r = records; r < records + size; r += 9 + le(b, r + 1, 8)) messages_in_chunks += b[r] == 0x05 ? 1U : 0U;
+      for (std::size_t r = records; r < records + size; r += 9 + le(b, r + 1, 8))
+        messages_in_chunks += b[r] == 0x05 ? 1U : 0U;
     }
     if (op == 0x0F) {
       data_end_at = at;

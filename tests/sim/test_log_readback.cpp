@@ -26,12 +26,15 @@ RunResult run_reader(const std::string& mcap) {
   if (p == nullptr) return r;
   std::array<char, 4096> buf{};
   std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0)
+    r.out.append(buf.data(), n);
   r.status = ::pclose(p);
   return r;
 }
 
-std::string temp_file(const char* name) { return (std::filesystem::temp_directory_path() / name).string(); }
+std::string temp_file(const char* name) {
+  return (std::filesystem::temp_directory_path() / name).string();
+}
 
 TEST(McapReadBack, GivenASimulatedFlightLogWhenReadByTheOfficialReaderThenChannelsSchemasAndCountsMatch) {
   const std::string path = temp_file("saflip_test_readback.mcap");
@@ -43,7 +46,7 @@ TEST(McapReadBack, GivenASimulatedFlightLogWhenReadByTheOfficialReaderThenChanne
   const auto j = nlohmann::json::parse(r.out);
 
   const std::map<std::string, std::string> expected_schema = {
-      {"/vehicle/pose", "foxglove.PoseInFrame"},     {"/vehicle/pose_estimate", "foxglove.PoseInFrame"},
+      {"/vehicle/pose", "foxglove.PoseInFrame"},      {"/vehicle/pose_estimate", "foxglove.PoseInFrame"},
       {"/planner/reference", "foxglove.PoseInFrame"}, {"/planner/horizon", "foxglove.PosesInFrame"},
       {"/lidar/points", "foxglove.PointCloud"},       {"/mission/landmarks", "foxglove.SceneUpdate"},
       {"/mission/captures", "foxglove.SceneUpdate"},  {"/mission/events", "foxglove.Log"}};

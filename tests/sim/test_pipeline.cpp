@@ -89,7 +89,8 @@ TEST(Pipeline, GivenAScriptedTwoRowInspectionOfTheRecededPitWallThenTheMetricsMe
       if (i % 5 == 0) {
         log.vehicle_pose(uav.state().t_ns, uav.true_pose());
         log.pose_estimate(uav.state().t_ns, uav.estimate().to_pose());
-        const auto d = true_viewing_distance(*world, prm.camera, uav.true_view_pose(), prm.max_range_m, prm.distance_grid);
+        const auto d =
+            true_viewing_distance(*world, prm.camera, uav.true_view_pose(), prm.max_range_m, prm.distance_grid);
         if (d) distance_series.emplace_back(static_cast<double>(uav.state().t_ns) * 1e-9, *d);
       }
       if (capture && detector.update(uav.state().t_ns, uav.true_view_pose(), id, ref, sw)) {

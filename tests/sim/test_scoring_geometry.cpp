@@ -23,7 +23,9 @@ std::unique_ptr<World> wall_world(TriangleMesh extra = {}) {
   return w;
 }
 
-core::ViewPose at(double x, double y, double z, double yaw = kNorth) { return {{x, y, z}, yaw}; }
+core::ViewPose at(double x, double y, double z, double yaw = kNorth) {
+  return {{x, y, z}, yaw};
+}
 
 TEST(ViewingDistance, GivenACameraFacingTheWallThenTheTrueDistanceIsThePerpendicular) {
   const auto w = wall_world();
@@ -55,8 +57,8 @@ TEST(ViewingDistance, GivenABenchedRoughWallThenTheRefinedSearchMatchesADenseRay
   const auto w = World::create(make_pit_wall(p), error);
   ASSERT_NE(w, nullptr) << error;
   const CameraModel cam;
-  for (const core::ViewPose& pose : {at(0, -15, 14), at(5, -12, 20, kNorth + 20 * kDeg), at(-8, -18, 26, kNorth - 25 * kDeg),
-                                     at(3, -10, 8, kNorth + 40 * kDeg)}) {
+  for (const core::ViewPose& pose : {at(0, -15, 14), at(5, -12, 20, kNorth + 20 * kDeg),
+                                     at(-8, -18, 26, kNorth - 25 * kDeg), at(3, -10, 8, kNorth + 40 * kDeg)}) {
     // Reference: the minimum over a dense 161 x 161 edge-inclusive grid.
     const CameraFrame f(cam, pose);
     double dense = 1e30;
@@ -126,7 +128,8 @@ TEST(Coverage, GivenOneImageOfARegionThenCoverageIsTheFootprintShareAndRangeLimi
   const auto samples = sample_roi_surface(w->mesh(), roi, 0.25, 1);
   // 20 m x 20 m at one sample per 0.0625 m^2.
   EXPECT_NEAR(static_cast<double>(samples.size()), 6400.0, 300.0);
-  for (const auto& s : samples) ASSERT_TRUE(roi.contains(s.p_map_m));
+  for (const auto& s : samples)
+    ASSERT_TRUE(roi.contains(s.p_map_m));
   const core::ViewPose pose = at(0, -20, 20);
   const double half_h = 20.0 * std::tan(0.5 * cam.vfov_rad);  // 8.28 m; x is fully covered (13.9 m)
   EXPECT_NEAR(coverage(*w, cam, std::span(&pose, 1), samples, 30.0), 2.0 * half_h / 20.0, 0.02);

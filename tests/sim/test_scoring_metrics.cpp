@@ -36,7 +36,7 @@ TEST(Stats, GivenKnownSamplesThenQuantilesInterpolateBetweenOrderStatistics) {
   EXPECT_EQ(s.count, 5U);
   EXPECT_DOUBLE_EQ(s.mean, 3.0);
   EXPECT_DOUBLE_EQ(s.median, 3.0);
-  EXPECT_DOUBLE_EQ(s.p5, 1.2);   // position 0.05 * 4 = 0.2
+  EXPECT_DOUBLE_EQ(s.p5, 1.2);  // position 0.05 * 4 = 0.2
   EXPECT_DOUBLE_EQ(s.p95, 4.8);
   EXPECT_DOUBLE_EQ(s.max, 5.0);
   EXPECT_TRUE(std::isnan(compute_stats({}).median));
@@ -78,8 +78,8 @@ TEST(FlightScore, GivenTwoSweepsAlongAPlaneWallThenEveryMetricMatchesTheHandComp
   EXPECT_TRUE(s.returned_home);
   EXPECT_NEAR(s.min_clearance_m, 0.0, 1e-6);  // the path starts on the ground
   const double top = 15.0 + 0.3 * height;
-  const double expected_length = std::hypot(10.0, 15.0) + 0.4 * width + 0.3 * height + 0.4 * width +
-                                 Eigen::Vector3d(0.5, -10.0, -top).norm();
+  const double expected_length =
+      std::hypot(10.0, 15.0) + 0.4 * width + 0.3 * height + 0.4 * width + Eigen::Vector3d(0.5, -10.0, -top).norm();
   EXPECT_NEAR(s.path_length_m, expected_length, 1e-9);
   EXPECT_TRUE(std::isnan(s.coverage));
 }
@@ -107,10 +107,21 @@ TEST(MetricsJson, GivenAScoredMissionThenTheFileHasExactlyTheIssueKeysWithNullFo
   std::ifstream f(path);
   const nlohmann::json j = nlohmann::json::parse(f);
   std::set<std::string> keys;
-  for (const auto& [k, v] : j.items()) keys.insert(k);
-  const std::set<std::string> expected = {"viewing_distance_error_m", "forward_overlap", "side_overlap", "coverage",
-                                          "min_clearance_m", "landmarks_reached", "landmarks_total", "returned_home",
-                                          "final_state", "captures", "duration_s", "path_length_m", "sim_speedup",
+  for (const auto& [k, v] : j.items())
+    keys.insert(k);
+  const std::set<std::string> expected = {"viewing_distance_error_m",
+                                          "forward_overlap",
+                                          "side_overlap",
+                                          "coverage",
+                                          "min_clearance_m",
+                                          "landmarks_reached",
+                                          "landmarks_total",
+                                          "returned_home",
+                                          "final_state",
+                                          "captures",
+                                          "duration_s",
+                                          "path_length_m",
+                                          "sim_speedup",
                                           "planner_cycle_us"};
   EXPECT_EQ(keys, expected);
   EXPECT_DOUBLE_EQ(j["viewing_distance_error_m"]["mean"].get<double>(), 0.2);

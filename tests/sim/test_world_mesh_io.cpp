@@ -1,9 +1,9 @@
 // Site models: OBJ, PLY and STL files read through Assimp, and bad files refused by name.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "saflip/sim/world/mesh_io.hpp"
 #include "saflip/sim/world/scenes.hpp"

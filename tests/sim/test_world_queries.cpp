@@ -102,8 +102,8 @@ TEST(WorldQueries, GivenRandomPointsWhenTheNearestSurfacePointIsAskedThenItEqual
     const Eigen::Vector3d p(rng.uniform(-30, 30), rng.uniform(-30, 10), rng.uniform(0, 30));
     double best = 1e30;
     for (const auto& t : m.triangles) {
-      const Eigen::Vector3d c = closest_point_on_triangle(p, m.vertices_m[t[0]].cast<double>(),
-                                                          m.vertices_m[t[1]].cast<double>(), m.vertices_m[t[2]].cast<double>());
+      const Eigen::Vector3d c = closest_point_on_triangle(
+          p, m.vertices_m[t[0]].cast<double>(), m.vertices_m[t[1]].cast<double>(), m.vertices_m[t[2]].cast<double>());
       best = std::min(best, (c - p).norm());
     }
     SurfacePoint sp;

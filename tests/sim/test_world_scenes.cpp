@@ -93,12 +93,14 @@ TEST(PitWall, GivenARecessionWhenTheFaceIsMeasuredThenItMovedBackByTheFieldAndNo
   EXPECT_NEAR(recession_m(rec, p, 0.0, 0.0), 8.0, 1e-12);
   for (double s : {0.0, 50.0, -30.0}) {
     const double expected = recession_m(rec, p, s, 6.0);
-    const double moved = horizontal_hit(*after, s, -40.0, 6.0, {0, 1, 0}) - horizontal_hit(*before, s, -40.0, 6.0, {0, 1, 0});
+    const double moved =
+        horizontal_hit(*after, s, -40.0, 6.0, {0, 1, 0}) - horizontal_hit(*before, s, -40.0, 6.0, {0, 1, 0});
     // The mesh interpolates the field linearly between columns 2 m apart.
     EXPECT_NEAR(moved, expected, 0.02) << "s=" << s;
   }
   EXPECT_NEAR(recession_m(rec, p, 0.0, 6.0), 8.0 * (1.0 - 0.25 * 6.0 / 36.0), 1e-12);
-  EXPECT_NEAR(horizontal_hit(*after, 110.0, -40.0, 6.0, {0, 1, 0}), horizontal_hit(*before, 110.0, -40.0, 6.0, {0, 1, 0}), 1e-4);
+  EXPECT_NEAR(horizontal_hit(*after, 110.0, -40.0, 6.0, {0, 1, 0}),
+              horizontal_hit(*before, 110.0, -40.0, 6.0, {0, 1, 0}), 1e-4);
   // The pit floor stays where it was.
   Ray down;
   down.origin_m = {0.0F, -20.0F, 30.0F};
@@ -129,7 +131,8 @@ TEST(PitWall, GivenRoughnessWhenTheFaceIsSampledThenItsDeviationHasRoughlyTheReq
   for (double s = -100.0; s <= 100.0; s += 1.7) {
     for (double z = 2.0; z <= 10.0; z += 2.0) {
       const double nominal = 40.0 + z / std::tan(70.0 * kDeg);
-      const double dev = (static_cast<double>(horizontal_hit(*w, s, -40.0, z, {0, 1, 0})) - nominal) * std::sin(70.0 * kDeg);
+      const double dev =
+          (static_cast<double>(horizontal_hit(*w, s, -40.0, z, {0, 1, 0})) - nominal) * std::sin(70.0 * kDeg);
       sum2 += dev * dev;
       ++n;
     }

@@ -19,7 +19,8 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
   if (!n) {
     return true;
   }
-  if (!r.map_keys(n, "planner", {"d_view_m", "hfov_deg", "vfov_deg", "gamma_h", "gamma_v", "horizon", "camera_yaw_deg"})) {
+  if (!r.map_keys(n, "planner",
+                  {"d_view_m", "hfov_deg", "vfov_deg", "gamma_h", "gamma_v", "horizon", "camera_yaw_deg"})) {
     return false;
   }
   double hfov_deg = core::rad_to_deg(v.hfov_rad);
@@ -94,8 +95,9 @@ bool read_safety(Reader& r, const YAML::Node& root, core::SafetyParams& s) {
   if (!n) {
     return true;
   }
-  if (!r.map_keys(n, "safety", {"clearance_min_m", "step_max_m", "lidar_max_age_s", "imu_max_age_s",
-                                "pose_max_age_s", "hold_timeout_s"})) {
+  if (!r.map_keys(
+          n, "safety",
+          {"clearance_min_m", "step_max_m", "lidar_max_age_s", "imu_max_age_s", "pose_max_age_s", "hold_timeout_s"})) {
     return false;
   }
   return r.number(n, "clearance_min_m", "safety", Range{0.0, 1e4, true, false}, s.clearance_min_m) &&

@@ -70,11 +70,16 @@ std::string Reader::join(const std::string& path, const char* key) {
 
 std::string Reader::describe(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Undefined: return "nothing";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Undefined:
+      return "nothing";
   }
   return "something else";
 }
@@ -119,8 +124,8 @@ bool Reader::number(const YAML::Node& map, const char* key, const std::string& p
   return true;
 }
 
-bool Reader::integer(const YAML::Node& map, const char* key, const std::string& path, std::int64_t lo,
-                     std::int64_t hi, std::int64_t& out) {
+bool Reader::integer(const YAML::Node& map, const char* key, const std::string& path, std::int64_t lo, std::int64_t hi,
+                     std::int64_t& out) {
   const YAML::Node n = map[key];
   if (!n) {
     return true;
@@ -151,7 +156,9 @@ bool Reader::choice(const YAML::Node& map, const char* key, const std::string& p
       }
     }
   }
-  return fail(n, join(path, key), "expected one of: " + options_text(std::span<const char* const>(options.begin(), options.size())) + ", got " + describe(n));
+  return fail(n, join(path, key),
+              "expected one of: " + options_text(std::span<const char* const>(options.begin(), options.size())) +
+                  ", got " + describe(n));
 }
 
 bool Reader::tuples(const YAML::Node& map, const char* key, const std::string& path, std::size_t dims,

@@ -46,7 +46,8 @@ bool parse_pcd(std::span<const std::uint8_t> bytes, const std::string& name, Poi
     if (t.empty() || t[0].front() == '#') {
       continue;
     }
-    const std::string where = name + ": header line " + std::to_string(c.line_number()) + " (" + std::string(t[0]) + ")";
+    const std::string where =
+        name + ": header line " + std::to_string(c.line_number()) + " (" + std::string(t[0]) + ")";
     const std::size_t n = t.size() - 1;
     if (t[0] == "VERSION" || t[0] == "VIEWPOINT") {
       continue;
@@ -106,8 +107,9 @@ bool parse_pcd(std::span<const std::uint8_t> bytes, const std::string& name, Poi
       }
       data = std::string(t[1]);
     } else {
-      error = where + ": unknown header keyword (expected VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, "
-                      "VIEWPOINT, POINTS or DATA)";
+      error = where +
+              ": unknown header keyword (expected VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, "
+              "VIEWPOINT, POINTS or DATA)";
       return false;
     }
   }

@@ -73,7 +73,8 @@ bool parse_header(std::span<const std::uint8_t> bytes, const std::string& name, 
       } else if (t[1] == "binary_big_endian") {
         h.encoding = Encoding::kBig;
       } else {
-        error = where + ": unknown format '" + std::string(t[1]) + "' (expected ascii, binary_little_endian or binary_big_endian)";
+        error = where + ": unknown format '" + std::string(t[1]) +
+                "' (expected ascii, binary_little_endian or binary_big_endian)";
         return false;
       }
       have_format = true;
@@ -315,9 +316,8 @@ bool parse_ply(std::span<const std::uint8_t> bytes, const std::string& name, Poi
   for (std::size_t i = 0; i < h.body_offset; ++i) {
     header_lines += bytes[i] == '\n' ? 1U : 0U;
   }
-  const bool ok = h.encoding == Encoding::kAscii
-                      ? read_ascii(body, h, vertex, xyz, name, header_lines, cloud, error)
-                      : read_binary(body, h, vertex, xyz, name, cloud, error);
+  const bool ok = h.encoding == Encoding::kAscii ? read_ascii(body, h, vertex, xyz, name, header_lines, cloud, error)
+                                                 : read_binary(body, h, vertex, xyz, name, cloud, error);
   if (!ok) {
     return false;
   }

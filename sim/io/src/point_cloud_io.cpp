@@ -43,9 +43,12 @@ bool read_point_cloud(const std::string& path, PointCloud& out, std::string& err
     return false;
   }
   switch (detect_cloud_format(bytes)) {
-    case CloudFormat::kPly: return parse_ply(bytes, path, out, error);
-    case CloudFormat::kPcd: return parse_pcd(bytes, path, out, error);
-    case CloudFormat::kUnknown: break;
+    case CloudFormat::kPly:
+      return parse_ply(bytes, path, out, error);
+    case CloudFormat::kPcd:
+      return parse_pcd(bytes, path, out, error);
+    case CloudFormat::kUnknown:
+      break;
   }
   error = path + ": not a point cloud (expected a PLY file starting 'ply' or a PCD file with a VERSION/FIELDS header)";
   return false;

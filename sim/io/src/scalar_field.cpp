@@ -29,15 +29,19 @@ T read_as(const std::uint8_t* p, bool big_endian) {
 std::size_t size_of(Scalar s) {
   switch (s) {
     case Scalar::kI8:
-    case Scalar::kU8: return 1;
+    case Scalar::kU8:
+      return 1;
     case Scalar::kI16:
-    case Scalar::kU16: return 2;
+    case Scalar::kU16:
+      return 2;
     case Scalar::kI32:
     case Scalar::kU32:
-    case Scalar::kF32: return 4;
+    case Scalar::kF32:
+      return 4;
     case Scalar::kI64:
     case Scalar::kU64:
-    case Scalar::kF64: return 8;
+    case Scalar::kF64:
+      return 8;
   }
   return 0;
 }
@@ -57,35 +61,46 @@ std::optional<Scalar> ply_scalar(std::string_view n) {
 std::optional<Scalar> pcd_scalar(char type, std::size_t size) {
   switch (type) {
     case 'I':
-      return size == 1 ? std::optional(Scalar::kI8)
+      return size == 1   ? std::optional(Scalar::kI8)
              : size == 2 ? std::optional(Scalar::kI16)
              : size == 4 ? std::optional(Scalar::kI32)
              : size == 8 ? std::optional(Scalar::kI64)
                          : std::nullopt;
     case 'U':
-      return size == 1 ? std::optional(Scalar::kU8)
+      return size == 1   ? std::optional(Scalar::kU8)
              : size == 2 ? std::optional(Scalar::kU16)
              : size == 4 ? std::optional(Scalar::kU32)
              : size == 8 ? std::optional(Scalar::kU64)
                          : std::nullopt;
     case 'F':
       return size == 4 ? std::optional(Scalar::kF32) : size == 8 ? std::optional(Scalar::kF64) : std::nullopt;
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
 double load(const std::uint8_t* p, Scalar s, bool big_endian) {
   switch (s) {
-    case Scalar::kI8: return static_cast<double>(read_as<std::int8_t>(p, big_endian));
-    case Scalar::kU8: return static_cast<double>(read_as<std::uint8_t>(p, big_endian));
-    case Scalar::kI16: return static_cast<double>(read_as<std::int16_t>(p, big_endian));
-    case Scalar::kU16: return static_cast<double>(read_as<std::uint16_t>(p, big_endian));
-    case Scalar::kI32: return static_cast<double>(read_as<std::int32_t>(p, big_endian));
-    case Scalar::kU32: return static_cast<double>(read_as<std::uint32_t>(p, big_endian));
-    case Scalar::kI64: return static_cast<double>(read_as<std::int64_t>(p, big_endian));
-    case Scalar::kU64: return static_cast<double>(read_as<std::uint64_t>(p, big_endian));
-    case Scalar::kF32: return static_cast<double>(read_as<float>(p, big_endian));
-    case Scalar::kF64: return read_as<double>(p, big_endian);
+    case Scalar::kI8:
+      return static_cast<double>(read_as<std::int8_t>(p, big_endian));
+    case Scalar::kU8:
+      return static_cast<double>(read_as<std::uint8_t>(p, big_endian));
+    case Scalar::kI16:
+      return static_cast<double>(read_as<std::int16_t>(p, big_endian));
+    case Scalar::kU16:
+      return static_cast<double>(read_as<std::uint16_t>(p, big_endian));
+    case Scalar::kI32:
+      return static_cast<double>(read_as<std::int32_t>(p, big_endian));
+    case Scalar::kU32:
+      return static_cast<double>(read_as<std::uint32_t>(p, big_endian));
+    case Scalar::kI64:
+      return static_cast<double>(read_as<std::int64_t>(p, big_endian));
+    case Scalar::kU64:
+      return static_cast<double>(read_as<std::uint64_t>(p, big_endian));
+    case Scalar::kF32:
+      return static_cast<double>(read_as<float>(p, big_endian));
+    case Scalar::kF64:
+      return read_as<double>(p, big_endian);
   }
   return std::numeric_limits<double>::quiet_NaN();
 }

@@ -54,15 +54,17 @@ bool FlightLog::reference(std::int64_t t_ns, const core::ViewPose& ref) {
 bool FlightLog::horizon(std::int64_t t_ns, std::span<const core::ViewPose> horizon) {
   std::vector<core::Pose> poses;
   poses.reserve(horizon.size());
-  for (const auto& v : horizon) poses.push_back(v.to_pose());
+  for (const auto& v : horizon)
+    poses.push_back(v.to_pose());
   return put(horizon_, t_ns, foxglove::poses_in_frame(t_ns, kFrame, poses));
 }
 
 bool FlightLog::scan(std::int64_t t_ns, std::span<const Eigen::Vector3f> points_map_m) {
   std::size_t finite = 0;
-  for (const auto& p : points_map_m) finite += p.allFinite() ? 1U : 0U;
-  const std::size_t keep_every = std::max<std::size_t>(1, (finite + options_.max_cloud_points - 1) /
-                                                              std::max<std::size_t>(options_.max_cloud_points, 1));
+  for (const auto& p : points_map_m)
+    finite += p.allFinite() ? 1U : 0U;
+  const std::size_t keep_every = std::max<std::size_t>(
+      1, (finite + options_.max_cloud_points - 1) / std::max<std::size_t>(options_.max_cloud_points, 1));
   thinned_.clear();
   std::size_t k = 0;
   for (const auto& p : points_map_m) {
@@ -84,7 +86,8 @@ bool FlightLog::landmarks(std::int64_t t_ns, std::span<const Eigen::Vector3d> la
   return put(landmarks_, t_ns, foxglove::scene_update(t_ns, kFrame, entities));
 }
 
-bool FlightLog::capture(std::int64_t t_ns, std::uint32_t index, const core::ViewPose& pose, const foxglove::Rgba& color) {
+bool FlightLog::capture(std::int64_t t_ns, std::uint32_t index, const core::ViewPose& pose,
+                        const foxglove::Rgba& color) {
   foxglove::Entity e;
   e.id = "capture-" + std::to_string(index);
   e.arrows.push_back({pose.to_pose(), 3.0, color});

@@ -9,8 +9,12 @@ namespace {
 
 using nlohmann::json;
 
-json xyz(const Eigen::Vector3d& p) { return {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}}; }
-json rgba(const Rgba& c) { return {{"r", c.r}, {"g", c.g}, {"b", c.b}, {"a", c.a}}; }
+json xyz(const Eigen::Vector3d& p) {
+  return {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}};
+}
+json rgba(const Rgba& c) {
+  return {{"r", c.r}, {"g", c.g}, {"b", c.b}, {"a", c.a}};
+}
 
 }  // namespace
 
@@ -30,7 +34,8 @@ json pose_in_frame(std::int64_t t_ns, std::string_view frame_id, const core::Pos
 
 json poses_in_frame(std::int64_t t_ns, std::string_view frame_id, std::span<const core::Pose> poses) {
   json arr = json::array();
-  for (const auto& p : poses) arr.push_back(pose(p));
+  for (const auto& p : poses)
+    arr.push_back(pose(p));
   return {{"timestamp", time(t_ns)}, {"frame_id", frame_id}, {"poses", arr}};
 }
 
@@ -80,7 +85,8 @@ json scene_update(std::int64_t t_ns, std::string_view frame_id, std::span<const 
                        {"text", t.text}});
     }
     json metadata = json::array();
-    for (const auto& [k, v] : e.metadata) metadata.push_back({{"key", k}, {"value", v}});
+    for (const auto& [k, v] : e.metadata)
+      metadata.push_back({{"key", k}, {"value", v}});
     out_entities.push_back({{"timestamp", time(t_ns)},
                             {"frame_id", frame_id},
                             {"id", e.id},
@@ -100,8 +106,12 @@ json scene_update(std::int64_t t_ns, std::string_view frame_id, std::span<const 
 }
 
 json log(std::int64_t t_ns, LogLevel level, std::string_view name, std::string_view message) {
-  return {{"timestamp", time(t_ns)}, {"level", static_cast<int>(level)}, {"message", message},
-          {"name", name},            {"file", ""},                       {"line", 0}};
+  return {{"timestamp", time(t_ns)},
+          {"level", static_cast<int>(level)},
+          {"message", message},
+          {"name", name},
+          {"file", ""},
+          {"line", 0}};
 }
 
 std::string base64(std::span<const std::uint8_t> bytes) {
@@ -110,7 +120,8 @@ std::string base64(std::span<const std::uint8_t> bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 3 <= bytes.size(); i += 3) {
-    const std::uint32_t v = (static_cast<std::uint32_t>(bytes[i]) << 16U) | (static_cast<std::uint32_t>(bytes[i + 1]) << 8U) | bytes[i + 2];
+    const std::uint32_t v =
+        (static_cast<std::uint32_t>(bytes[i]) << 16U) | (static_cast<std::uint32_t>(bytes[i + 1]) << 8U) | bytes[i + 2];
     out += kAlphabet[(v >> 18U) & 63U];
     out += kAlphabet[(v >> 12U) & 63U];
     out += kAlphabet[(v >> 6U) & 63U];

@@ -7,7 +7,9 @@ namespace {
 
 using nlohmann::json;
 
-json number(const char* description) { return {{"type", "number"}, {"description", description}}; }
+json number(const char* description) {
+  return {{"type", "number"}, {"description", description}};
+}
 
 json object(const char* title, const char* description, json properties) {
   return {{"title", title}, {"description", description}, {"type", "object"}, {"properties", std::move(properties)}};
@@ -38,7 +40,9 @@ json pose_schema(const char* description) {
 
 json color(const char* description) {
   return object("foxglove.Color", description,
-                {{"r", number("Red, 0 to 1")}, {"g", number("Green, 0 to 1")}, {"b", number("Blue, 0 to 1")},
+                {{"r", number("Red, 0 to 1")},
+                 {"g", number("Green, 0 to 1")},
+                 {"b", number("Blue, 0 to 1")},
                  {"a", number("Alpha, 0 to 1")}});
 }
 
@@ -48,15 +52,19 @@ json array_of(json items, const char* description) {
 
 json enum_of(const char* title, const char* description, std::initializer_list<std::pair<const char*, int>> values) {
   json one_of = json::array();
-  for (const auto& [name, value] : values) one_of.push_back({{"title", name}, {"const", value}});
+  for (const auto& [name, value] : values)
+    one_of.push_back({{"title", name}, {"const", value}});
   return {{"title", title}, {"description", description}, {"oneOf", one_of}};
 }
 
-json string_field(const char* description) { return {{"type", "string"}, {"description", description}}; }
+json string_field(const char* description) {
+  return {{"type", "string"}, {"description", description}};
+}
 
 json scene_entity() {
   json sphere = object("foxglove.SpherePrimitive", "A sphere or ellipsoid",
-                       {{"pose", pose_schema("Centre and orientation")}, {"size", vector3("Diameters along each axis")},
+                       {{"pose", pose_schema("Centre and orientation")},
+                        {"size", vector3("Diameters along each axis")},
                         {"color", color("Colour")}});
   json arrow = object("foxglove.ArrowPrimitive", "An arrow along its pose's x axis",
                       {{"pose", pose_schema("Tail position and orientation")},
@@ -74,12 +82,12 @@ json scene_entity() {
                       {"text", string_field("Text")}});
   json kv = object("foxglove.KeyValuePair", "A key and its value",
                    {{"key", string_field("Key")}, {"value", string_field("Value")}});
-  json duration = {{"type", "object"},
-                   {"title", "duration"},
-                   {"description", "Lifetime; zero keeps the entity until replaced or deleted"},
-                   {"properties",
-                    {{"sec", {{"type", "integer"}}},
-                     {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}}}};
+  json duration = {
+      {"type", "object"},
+      {"title", "duration"},
+      {"description", "Lifetime; zero keeps the entity until replaced or deleted"},
+      {"properties",
+       {{"sec", {{"type", "integer"}}}, {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}}}};
   // The remaining primitive arrays are always sent empty; declared so the schema names them.
   auto empty_primitives = [](const char* title) { return array_of({{"title", title}, {"type", "object"}}, title); };
   return object("foxglove.SceneEntity", "A visual element of a 3D scene",
@@ -116,8 +124,15 @@ json make(Schema s) {
                           {{"name", string_field("Field name")},
                            {"offset", {{"type", "integer"}, {"minimum", 0}, {"description", "Byte offset in a point"}}},
                            {"type", enum_of("foxglove.NumericType", "Type of the field",
-                                            {{"UNKNOWN", 0}, {"UINT8", 1}, {"INT8", 2}, {"UINT16", 3}, {"INT16", 4},
-                                             {"UINT32", 5}, {"INT32", 6}, {"FLOAT32", 7}, {"FLOAT64", 8}})}});
+                                            {{"UNKNOWN", 0},
+                                             {"UINT8", 1},
+                                             {"INT8", 2},
+                                             {"UINT16", 3},
+                                             {"INT16", 4},
+                                             {"UINT32", 5},
+                                             {"INT32", 6},
+                                             {"FLOAT32", 7},
+                                             {"FLOAT64", 8}})}});
       return object("foxglove.PointCloud", "A collection of N-dimensional points",
                     {{"timestamp", time_schema("Timestamp of the cloud")},
                      {"frame_id", string_field("Frame of reference")},
@@ -127,25 +142,25 @@ json make(Schema s) {
                      {"data", {{"type", "string"}, {"contentEncoding", "base64"}, {"description", "Packed points"}}}});
     }
     case Schema::kSceneUpdate: {
-      json deletion = object("foxglove.SceneEntityDeletion", "Removes entities",
-                             {{"timestamp", time_schema("Only entities older than this are removed")},
-                              {"type", enum_of("foxglove.SceneEntityDeletionType", "What to remove",
-                                               {{"MATCHING_ID", 0}, {"ALL", 1}})},
-                              {"id", string_field("Entity id for MATCHING_ID")}});
+      json deletion = object(
+          "foxglove.SceneEntityDeletion", "Removes entities",
+          {{"timestamp", time_schema("Only entities older than this are removed")},
+           {"type", enum_of("foxglove.SceneEntityDeletionType", "What to remove", {{"MATCHING_ID", 0}, {"ALL", 1}})},
+           {"id", string_field("Entity id for MATCHING_ID")}});
       return object("foxglove.SceneUpdate", "An update to the entities of a 3D scene",
                     {{"deletions", array_of(deletion, "Entities to remove")},
                      {"entities", array_of(scene_entity(), "Entities to add or replace")}});
     }
     case Schema::kLog:
-      return object("foxglove.Log", "A log message",
-                    {{"timestamp", time_schema("Timestamp of the message")},
-                     {"level", enum_of("foxglove.LogLevel", "Severity",
-                                       {{"UNKNOWN", 0}, {"DEBUG", 1}, {"INFO", 2}, {"WARNING", 3}, {"ERROR", 4},
-                                        {"FATAL", 5}})},
-                     {"message", string_field("Message")},
-                     {"name", string_field("Process or node name")},
-                     {"file", string_field("Source file")},
-                     {"line", {{"type", "integer"}, {"minimum", 0}, {"description", "Source line"}}}});
+      return object(
+          "foxglove.Log", "A log message",
+          {{"timestamp", time_schema("Timestamp of the message")},
+           {"level", enum_of("foxglove.LogLevel", "Severity",
+                             {{"UNKNOWN", 0}, {"DEBUG", 1}, {"INFO", 2}, {"WARNING", 3}, {"ERROR", 4}, {"FATAL", 5}})},
+           {"message", string_field("Message")},
+           {"name", string_field("Process or node name")},
+           {"file", string_field("Source file")},
+           {"line", {{"type", "integer"}, {"minimum", 0}, {"description", "Source line"}}}});
   }
   return {};
 }
@@ -154,15 +169,22 @@ json make(Schema s) {
 
 std::string_view schema_name(Schema s) {
   switch (s) {
-    case Schema::kPoseInFrame: return "foxglove.PoseInFrame";
-    case Schema::kPosesInFrame: return "foxglove.PosesInFrame";
-    case Schema::kPointCloud: return "foxglove.PointCloud";
-    case Schema::kSceneUpdate: return "foxglove.SceneUpdate";
-    case Schema::kLog: return "foxglove.Log";
+    case Schema::kPoseInFrame:
+      return "foxglove.PoseInFrame";
+    case Schema::kPosesInFrame:
+      return "foxglove.PosesInFrame";
+    case Schema::kPointCloud:
+      return "foxglove.PointCloud";
+    case Schema::kSceneUpdate:
+      return "foxglove.SceneUpdate";
+    case Schema::kLog:
+      return "foxglove.Log";
   }
   return "";
 }
 
-std::string schema_text(Schema s) { return make(s).dump(); }
+std::string schema_text(Schema s) {
+  return make(s).dump();
+}
 
 }  // namespace saflip::sim::foxglove

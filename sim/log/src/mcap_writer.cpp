@@ -9,15 +9,25 @@ namespace {
 constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
 
 enum Op : std::uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B, kSummaryOffset = 0x0E, kDataEnd = 0x0F,
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kStatistics = 0x0B,
+  kSummaryOffset = 0x0E,
+  kDataEnd = 0x0F,
 };
 
 std::array<std::uint32_t, 256> make_crc_table() {
   std::array<std::uint32_t, 256> t{};
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1U) != 0 ? 0xEDB88320U ^ (c >> 1U) : c >> 1U;
+    for (int k = 0; k < 8; ++k)
+      c = (c & 1U) != 0 ? 0xEDB88320U ^ (c >> 1U) : c >> 1U;
     t[i] = c;
   }
   return t;
@@ -49,7 +59,8 @@ class Bytes {
 
  private:
   void le(std::uint64_t x, int n) {
-    for (int i = 0; i < n; ++i) v.push_back(static_cast<std::uint8_t>(x >> (8 * i)));
+    for (int i = 0; i < n; ++i)
+      v.push_back(static_cast<std::uint8_t>(x >> (8 * i)));
   }
 };
 
@@ -66,7 +77,8 @@ std::vector<std::uint8_t> record(std::uint8_t op, const Bytes& body) {
 std::uint32_t crc32_update(std::uint32_t crc, std::span<const std::uint8_t> data) {
   static const std::array<std::uint32_t, 256> table = make_crc_table();
   std::uint32_t c = ~crc;
-  for (const std::uint8_t b : data) c = table[(c ^ b) & 0xFFU] ^ (c >> 8U);
+  for (const std::uint8_t b : data)
+    c = table[(c ^ b) & 0xFFU] ^ (c >> 8U);
   return ~c;
 }
 
@@ -249,7 +261,8 @@ bool McapWriter::close(std::string& error) {
   auto group = [&](std::uint8_t op, const std::vector<std::vector<std::uint8_t>>& recs) {
     if (recs.empty()) return;
     const std::uint64_t start = offset_;
-    for (const auto& r : recs) put_summary(r);
+    for (const auto& r : recs)
+      put_summary(r);
     groups.push_back({op, start, offset_ - start});
   };
   group(kSchema, schema_records_);

@@ -40,7 +40,8 @@ std::string capture_title(std::size_t i, const ReportCapture& c) {
 
 void error_legend(svg::Plot& plot, double x, double y) {
   plot.text_px(x, y - 4, "viewing-distance error", "start", 10);
-  for (int i = 0; i < 30; ++i) plot.rect_px(x + i * 4.0, y, 4.0, 8.0, error_colour(1.5 * i / 29.0));
+  for (int i = 0; i < 30; ++i)
+    plot.rect_px(x + i * 4.0, y, 4.0, 8.0, error_colour(1.5 * i / 29.0));
   plot.text_px(x, y + 19, "0", "middle", 9);
   plot.text_px(x + 60, y + 19, "0.75", "middle", 9);
   plot.text_px(x + 120, y + 19, "\u2265 1.5 m", "middle", 9);
@@ -48,16 +49,28 @@ void error_legend(svg::Plot& plot, double x, double y) {
 
 std::string top_view(const ReportData& d) {
   Range rx, ry;
-  for (const auto& p : d.path_m) { rx.add(p.x()); ry.add(p.y()); }
-  for (const auto& p : d.landmarks_m) { rx.add(p.x()); ry.add(p.y()); }
-  for (const auto& o : d.top_view_outlines_xy) for (const auto& p : o) { rx.add(p.x()); ry.add(p.y()); }
+  for (const auto& p : d.path_m) {
+    rx.add(p.x());
+    ry.add(p.y());
+  }
+  for (const auto& p : d.landmarks_m) {
+    rx.add(p.x());
+    ry.add(p.y());
+  }
+  for (const auto& o : d.top_view_outlines_xy)
+    for (const auto& p : o) {
+      rx.add(p.x());
+      ry.add(p.y());
+    }
   rx.pad(0.05, 5.0);
   ry.pad(0.05, 5.0);
   svg::Plot plot(900, 520, rx.lo, rx.hi, ry.lo, ry.hi, true);
   plot.axes("x east (m)", "y north (m)");
-  for (const auto& o : d.top_view_outlines_xy) plot.polyline(o, "#8d6e63", 1.2, "4 3");
+  for (const auto& o : d.top_view_outlines_xy)
+    plot.polyline(o, "#8d6e63", 1.2, "4 3");
   std::vector<Eigen::Vector2d> path;
-  for (const auto& p : d.path_m) path.emplace_back(p.x(), p.y());
+  for (const auto& p : d.path_m)
+    path.emplace_back(p.x(), p.y());
   plot.polyline(path, "#1565c0", 1.5);
   if (!path.empty()) plot.circle(path.front(), 5, "#ffffff", "start");
   for (std::size_t i = 0; i < d.captures.size(); ++i) {
@@ -75,7 +88,11 @@ std::string top_view(const ReportData& d) {
 
 std::string face_view(const ReportData& d) {
   Range rs, rz;
-  for (const auto& c : d.captures) for (const auto& p : c.footprint_unrolled) { rs.add(p.x()); rz.add(p.y()); }
+  for (const auto& c : d.captures)
+    for (const auto& p : c.footprint_unrolled) {
+      rs.add(p.x());
+      rz.add(p.y());
+    }
   std::vector<Eigen::Vector2d> marks;
   for (const auto& w : d.landmarks_m) {
     marks.push_back(d.unroller.unroll(w));
@@ -102,7 +119,10 @@ std::string face_view(const ReportData& d) {
 
 std::string distance_view(const ReportData& d) {
   Range rt, rd;
-  for (const auto& p : d.viewing_distance_series) { rt.add(p.x()); rd.add(p.y()); }
+  for (const auto& p : d.viewing_distance_series) {
+    rt.add(p.x());
+    rd.add(p.y());
+  }
   for (const auto& c : d.captures) {
     rt.add(c.t_s);
     if (c.d_true_m) rd.add(*c.d_true_m);
@@ -118,7 +138,8 @@ std::string distance_view(const ReportData& d) {
   plot.polyline(d.viewing_distance_series, "#1565c0", 1.3);
   for (std::size_t i = 0; i < d.captures.size(); ++i) {
     const auto& c = d.captures[i];
-    if (c.d_true_m) plot.circle({c.t_s, *c.d_true_m}, 2.5, error_colour(c.viewing_distance_error_m), capture_title(i, c));
+    if (c.d_true_m)
+      plot.circle({c.t_s, *c.d_true_m}, 2.5, error_colour(c.viewing_distance_error_m), capture_title(i, c));
   }
   plot.text_px(80, 30, "d_view = " + num(d.d_view_m) + " m (dashed), captures as dots", "start", 10);
   return plot.str();
@@ -128,17 +149,24 @@ std::string overlap_view(const ReportData& d) {
   constexpr int kBins = 20;
   int fwd[kBins] = {}, side[kBins] = {};
   auto bin = [](double v) { return std::clamp(static_cast<int>(std::floor(v * kBins)), 0, kBins - 1); };
-  for (const double v : d.forward_overlaps) if (std::isfinite(v)) ++fwd[bin(v)];
-  for (const double v : d.side_overlaps) if (std::isfinite(v)) ++side[bin(v)];
+  for (const double v : d.forward_overlaps)
+    if (std::isfinite(v)) ++fwd[bin(v)];
+  for (const double v : d.side_overlaps)
+    if (std::isfinite(v)) ++side[bin(v)];
   int peak = 1;
-  for (int i = 0; i < kBins; ++i) peak = std::max({peak, fwd[i], side[i]});
+  for (int i = 0; i < kBins; ++i)
+    peak = std::max({peak, fwd[i], side[i]});
   svg::Plot plot(900, 300, 0.0, 1.0, 0.0, peak * 1.1);
   plot.axes("overlap (fraction of the image)", "image pairs");
   const double w = 1.0 / kBins;
   for (int i = 0; i < kBins; ++i) {
     const double x = i * w;
-    if (fwd[i] > 0) plot.rect(x + 0.05 * w, 0, x + 0.5 * w, fwd[i], "#1565c0", 0.85, "forward " + num(x) + "-" + num(x + w) + ": " + std::to_string(fwd[i]));
-    if (side[i] > 0) plot.rect(x + 0.5 * w, 0, x + 0.95 * w, side[i], "#ef6c00", 0.85, "side " + num(x) + "-" + num(x + w) + ": " + std::to_string(side[i]));
+    if (fwd[i] > 0)
+      plot.rect(x + 0.05 * w, 0, x + 0.5 * w, fwd[i], "#1565c0", 0.85,
+                "forward " + num(x) + "-" + num(x + w) + ": " + std::to_string(fwd[i]));
+    if (side[i] > 0)
+      plot.rect(x + 0.5 * w, 0, x + 0.95 * w, side[i], "#ef6c00", 0.85,
+                "side " + num(x) + "-" + num(x + w) + ": " + std::to_string(side[i]));
   }
   const std::vector<Eigen::Vector2d> gamma = {{d.gamma_h, 0.0}, {d.gamma_h, peak * 1.1}};
   plot.polyline(gamma, "#2e7d32", 1.5, "6 4");
@@ -152,14 +180,19 @@ std::string overlap_view(const ReportData& d) {
 
 void flatten(const nlohmann::json& j, const std::string& prefix, std::string& rows) {
   if (j.is_object()) {
-    for (const auto& [k, v] : j.items()) flatten(v, prefix.empty() ? k : prefix + "." + k, rows);
+    for (const auto& [k, v] : j.items())
+      flatten(v, prefix.empty() ? k : prefix + "." + k, rows);
     return;
   }
   std::string value;
-  if (j.is_null()) value = "\u2014";
-  else if (j.is_number_float()) value = num(j.get<double>(), 5);
-  else if (j.is_string()) value = j.get<std::string>();
-  else value = j.dump();
+  if (j.is_null())
+    value = "\u2014";
+  else if (j.is_number_float())
+    value = num(j.get<double>(), 5);
+  else if (j.is_string())
+    value = j.get<std::string>();
+  else
+    value = j.dump();
   rows += "<tr><td>" + escape(prefix) + "</td><td>" + escape(value) + "</td></tr>\n";
 }
 
@@ -169,17 +202,20 @@ std::string render_report_html(const ReportData& d) {
   std::string metrics_rows;
   flatten(d.metrics, "", metrics_rows);
   std::string event_rows;
-  for (const auto& e : d.events) event_rows += "<tr><td>" + num(e.t_s, 6) + "</td><td>" + escape(e.text) + "</td></tr>\n";
+  for (const auto& e : d.events)
+    event_rows += "<tr><td>" + num(e.t_s, 6) + "</td><td>" + escape(e.text) + "</td></tr>\n";
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" + escape(d.title) +
           " \u2014 saflip mission report</title>\n";
-  html += "<style>body{font-family:sans-serif;margin:24px;color:#222;max-width:940px}"
-          "h1{font-size:22px}h2{font-size:16px;margin-top:28px}"
-          "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
-          "td:nth-child(2){font-family:monospace}.note{color:#555;font-size:12px}</style>\n</head><body>\n";
+  html +=
+      "<style>body{font-family:sans-serif;margin:24px;color:#222;max-width:940px}"
+      "h1{font-size:22px}h2{font-size:16px;margin-top:28px}"
+      "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
+      "td:nth-child(2){font-family:monospace}.note{color:#555;font-size:12px}</style>\n</head><body>\n";
   html += "<h1>" + escape(d.title) + "</h1>\n";
   html += "<p class=\"note\">" + std::to_string(d.captures.size()) + " captures, " +
-          std::to_string(d.landmarks_m.size()) + " landmarks. Ground truth from the simulated world; hover a shape for details.</p>\n";
+          std::to_string(d.landmarks_m.size()) +
+          " landmarks. Ground truth from the simulated world; hover a shape for details.</p>\n";
   html += "<h2>Top view: true path, landmarks and captures</h2>\n" + top_view(d);
   html += "<h2>The face unrolled: image footprints coloured by viewing-distance error</h2>\n" + face_view(d);
   html += "<h2>Viewing distance over time</h2>\n" + distance_view(d);

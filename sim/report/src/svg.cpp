@@ -11,12 +11,23 @@ std::string escape(std::string_view text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -29,7 +40,8 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double f = raw / mag;
   const double step = (f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0) * mag;
-  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step) ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step)
+    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
   return ticks;
 }
 
@@ -75,8 +87,12 @@ Plot::Plot(int width, int height, double x0, double x1, double y0, double y1, bo
   }
 }
 
-double Plot::px(double x) const { return left_ + (x - x0_) / (x1_ - x0_) * (width_ - left_ - right_); }
-double Plot::py(double y) const { return height_ - bottom_ - (y - y0_) / (y1_ - y0_) * (height_ - top_ - bottom_); }
+double Plot::px(double x) const {
+  return left_ + (x - x0_) / (x1_ - x0_) * (width_ - left_ - right_);
+}
+double Plot::py(double y) const {
+  return height_ - bottom_ - (y - y0_) / (y1_ - y0_) * (height_ - top_ - bottom_);
+}
 
 void Plot::axes(std::string_view x_label, std::string_view y_label) {
   const double l = left_, r = width_ - right_, t = top_, b = height_ - bottom_;
@@ -93,16 +109,18 @@ void Plot::axes(std::string_view x_label, std::string_view y_label) {
     text_px(l - 5, py(y) + 3.5, num(y), "end", 10);
   }
   text_px((l + r) / 2, height_ - 8.0, x_label, "middle", 11);
-  body_ += "<text transform=\"translate(14," + f1((t + b) / 2) + ") rotate(-90)\" text-anchor=\"middle\" font-size=\"11\">" +
-           escape(y_label) + "</text>\n";
+  body_ += "<text transform=\"translate(14," + f1((t + b) / 2) +
+           ") rotate(-90)\" text-anchor=\"middle\" font-size=\"11\">" + escape(y_label) + "</text>\n";
 }
 
-void Plot::polyline(std::span<const Eigen::Vector2d> pts, std::string_view stroke, double width, std::string_view dash) {
+void Plot::polyline(std::span<const Eigen::Vector2d> pts, std::string_view stroke, double width,
+                    std::string_view dash) {
   if (pts.size() < 2) return;
   body_ += "<polyline fill=\"none\" stroke=\"" + escape(stroke) + "\" stroke-width=\"" + num(width) + "\"";
   if (!dash.empty()) body_ += " stroke-dasharray=\"" + escape(dash) + "\"";
   body_ += " points=\"";
-  for (const auto& p : pts) body_ += f1(px(p.x())) + "," + f1(py(p.y())) + " ";
+  for (const auto& p : pts)
+    body_ += f1(px(p.x())) + "," + f1(py(p.y())) + " ";
   body_ += "\"/>\n";
 }
 
@@ -111,7 +129,8 @@ void Plot::polygon(std::span<const Eigen::Vector2d> pts, std::string_view fill, 
   if (pts.size() < 3) return;
   body_ += "<polygon fill=\"" + escape(fill) + "\" fill-opacity=\"" + num(fill_opacity) + "\" stroke=\"" +
            escape(stroke) + "\" stroke-width=\"0.8\" points=\"";
-  for (const auto& p : pts) body_ += f1(px(p.x())) + "," + f1(py(p.y())) + " ";
+  for (const auto& p : pts)
+    body_ += f1(px(p.x())) + "," + f1(py(p.y())) + " ";
   body_ += "\">";
   if (!title.empty()) body_ += "<title>" + escape(title) + "</title>";
   body_ += "</polygon>\n";
@@ -132,7 +151,8 @@ void Plot::square(const Eigen::Vector2d& p, double half_px, std::string_view fil
   body_ += "</rect>\n";
 }
 
-void Plot::rect(double x0, double y0, double x1, double y1, std::string_view fill, double opacity, std::string_view title) {
+void Plot::rect(double x0, double y0, double x1, double y1, std::string_view fill, double opacity,
+                std::string_view title) {
   const double xa = std::min(px(x0), px(x1)), xb = std::max(px(x0), px(x1));
   const double ya = std::min(py(y0), py(y1)), yb = std::max(py(y0), py(y1));
   body_ += "<rect x=\"" + f1(xa) + "\" y=\"" + f1(ya) + "\" width=\"" + f1(xb - xa) + "\" height=\"" + f1(yb - ya) +

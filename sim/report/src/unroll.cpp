@@ -43,7 +43,8 @@ std::string error_colour(std::optional<double> error_m) {
   const double f = std::clamp(*error_m / 1.5, 0.0, 1.0);
   const double a[3] = {26, 152, 80}, m[3] = {254, 224, 139}, b[3] = {215, 48, 39};
   double c[3];
-  for (int i = 0; i < 3; ++i) c[i] = f < 0.5 ? a[i] + (m[i] - a[i]) * (f / 0.5) : m[i] + (b[i] - m[i]) * ((f - 0.5) / 0.5);
+  for (int i = 0; i < 3; ++i)
+    c[i] = f < 0.5 ? a[i] + (m[i] - a[i]) * (f / 0.5) : m[i] + (b[i] - m[i]) * ((f - 0.5) / 0.5);
   char buf[8];
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<unsigned>(std::lround(c[0])),
                 static_cast<unsigned>(std::lround(c[1])), static_cast<unsigned>(std::lround(c[2])));

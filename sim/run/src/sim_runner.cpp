@@ -277,8 +277,7 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
     // horizontal sweep (DESIGN 7.1): transit and vertical-switch images belong to none (-1).
     if (have_reference && (state == core::MissionState::kTransit || state == core::MissionState::kInspect)) {
       const int sweep = state == core::MissionState::kInspect && !vertical_switch ? sweep_id : -1;
-      if (captures.update(t1, vehicle.true_view_pose(), reference_id, last_reference, sweep) &&
-          options.write_files) {
+      if (captures.update(t1, vehicle.true_view_pose(), reference_id, last_reference, sweep) && options.write_files) {
         log.capture(t1, static_cast<std::uint32_t>(captures.captures().size() - 1), vehicle.true_view_pose(),
                     foxglove::Rgba{0.2, 0.6, 1.0, 1.0});
       }

@@ -38,10 +38,14 @@ std::vector<Eigen::Vector3d> image_footprint(const World& world, const CameraMod
     const RayHit h = world.cast(r);
     if (h.hit()) out.push_back(f.origin_m + d * static_cast<double>(h.distance));
   };
-  for (int i = 0; i < per_edge; ++i) add(-1.0 + 2.0 * i / per_edge, -1.0);  // bottom, left to right
-  for (int i = 0; i < per_edge; ++i) add(1.0, -1.0 + 2.0 * i / per_edge);   // right, upward
-  for (int i = 0; i < per_edge; ++i) add(1.0 - 2.0 * i / per_edge, 1.0);    // top, right to left
-  for (int i = 0; i < per_edge; ++i) add(-1.0, 1.0 - 2.0 * i / per_edge);   // left, downward
+  for (int i = 0; i < per_edge; ++i)
+    add(-1.0 + 2.0 * i / per_edge, -1.0);  // bottom, left to right
+  for (int i = 0; i < per_edge; ++i)
+    add(1.0, -1.0 + 2.0 * i / per_edge);  // right, upward
+  for (int i = 0; i < per_edge; ++i)
+    add(1.0 - 2.0 * i / per_edge, 1.0);  // top, right to left
+  for (int i = 0; i < per_edge; ++i)
+    add(-1.0, 1.0 - 2.0 * i / per_edge);  // left, downward
   return out;
 }
 

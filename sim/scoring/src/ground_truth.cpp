@@ -85,7 +85,7 @@ std::optional<double> image_overlap(const World& world, const CameraModel& cam, 
 bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
   if (p.z() < z_min_m || p.z() > z_max_m) return false;
   if (polygon_xy_m.size() < 3) return true;  // no polygon: the whole world in the z band
-  bool inside = false;  // even-odd rule
+  bool inside = false;                       // even-odd rule
   for (std::size_t i = 0, j = polygon_xy_m.size() - 1; i < polygon_xy_m.size(); j = i++) {
     const Eigen::Vector2d& a = polygon_xy_m[i];
     const Eigen::Vector2d& b = polygon_xy_m[j];
@@ -156,7 +156,8 @@ double min_clearance(const World& world, std::span<const Eigen::Vector3d> path_m
     const Eigen::Vector3d d = path_m[i + 1] - path_m[i];
     const double len = d.norm();
     const int n = std::max(1, static_cast<int>(std::ceil(len / std::max(step_m, 1e-3))));
-    for (int k = 0; k < n; ++k) probe(path_m[i] + d * (static_cast<double>(k) / n));
+    for (int k = 0; k < n; ++k)
+      probe(path_m[i] + d * (static_cast<double>(k) / n));
   }
   if (path_m.size() > 1) probe(path_m.back());
   return best;
@@ -164,7 +165,8 @@ double min_clearance(const World& world, std::span<const Eigen::Vector3d> path_m
 
 double path_length(std::span<const Eigen::Vector3d> path_m) {
   double sum = 0.0;
-  for (std::size_t i = 0; i + 1 < path_m.size(); ++i) sum += (path_m[i + 1] - path_m[i]).norm();
+  for (std::size_t i = 0; i + 1 < path_m.size(); ++i)
+    sum += (path_m[i + 1] - path_m[i]).norm();
   return sum;
 }
 

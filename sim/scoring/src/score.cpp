@@ -20,7 +20,8 @@ FlightScore score_flight(const World& world, const ScoringParams& prm, std::span
   for (std::size_t i = 0; i + 1 < captures.size(); ++i) {
     if (captures[i].sweep < 0) continue;
     std::size_t next = i + 1;
-    while (next < captures.size() && captures[next].sweep != captures[i].sweep) ++next;
+    while (next < captures.size() && captures[next].sweep != captures[i].sweep)
+      ++next;
     if (next == captures.size()) continue;
     // Only the immediate successor within the sweep: a sweep interrupted by another one and
     // resumed later still pairs its neighbours.
@@ -42,8 +43,8 @@ FlightScore score_flight(const World& world, const ScoringParams& prm, std::span
     std::optional<double> best;
     for (const auto& other : captures) {
       if (other.sweep != *it) continue;
-      const auto o = image_overlap(world, prm.camera, captures[i].pose, other.pose, prm.max_range_m,
-                                   prm.overlap_grid_u, prm.overlap_grid_v);
+      const auto o = image_overlap(world, prm.camera, captures[i].pose, other.pose, prm.max_range_m, prm.overlap_grid_u,
+                                   prm.overlap_grid_v);
       if (o && (!best || *o > *best)) best = o;
     }
     out.per_capture[i].side_overlap = best;
@@ -54,7 +55,8 @@ FlightScore score_flight(const World& world, const ScoringParams& prm, std::span
   out.side_overlap = compute_stats(side);
   std::vector<core::ViewPose> poses;
   poses.reserve(captures.size());
-  for (const auto& c : captures) poses.push_back(c.pose);
+  for (const auto& c : captures)
+    poses.push_back(c.pose);
   out.coverage = coverage(world, prm.camera, poses, roi_samples, prm.coverage_factor * prm.d_view_m);
   out.min_clearance_m = min_clearance(world, true_path_m);
   out.path_length_m = path_length(true_path_m);

@@ -26,7 +26,8 @@ Stats compute_stats(std::span<const double> samples) {
   if (v.empty()) return st;
   std::sort(v.begin(), v.end());
   double sum = 0.0;
-  for (const double s : v) sum += s;
+  for (const double s : v)
+    sum += s;
   st.mean = sum / static_cast<double>(v.size());
   st.min = v.front();
   st.max = v.back();

@@ -70,7 +70,8 @@ void Multirotor::update_wind(double dt) {
 
 void Multirotor::update_estimate(double dt) {
   const EstimateNoise& n = params_.noise;
-  for (int i = 0; i < 3; ++i) bias_m_[i] = ou_step(bias_m_[i], n.bias_std_m, n.bias_time_constant_s, dt, noise_rng_);
+  for (int i = 0; i < 3; ++i)
+    bias_m_[i] = ou_step(bias_m_[i], n.bias_std_m, n.bias_time_constant_s, dt, noise_rng_);
   Eigen::Vector3d white(noise_rng_.normal(), noise_rng_.normal(), noise_rng_.normal());
   estimate_.p_map_m = state_.p_map_m + bias_m_ + white * n.position_std_m;
   estimate_.yaw_rad = core::wrap_pi(state_.yaw_rad + n.yaw_std_rad * noise_rng_.normal());

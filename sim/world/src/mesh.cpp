@@ -68,8 +68,8 @@ bool TriangleMesh::validate(std::string& error) const {
     return false;
   }
   if (kinds.size() != triangles.size()) {
-    error = "mesh has " + std::to_string(kinds.size()) + " surface kinds for " +
-            std::to_string(triangles.size()) + " triangles";
+    error = "mesh has " + std::to_string(kinds.size()) + " surface kinds for " + std::to_string(triangles.size()) +
+            " triangles";
     return false;
   }
   for (std::size_t i = 0; i < vertices_m.size(); ++i) {

@@ -18,7 +18,7 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 struct ProfileVertex {
   double u_m = 0.0, z_m = 0.0;
-  double nu = 0.0, nz = 1.0;          // profile normal toward the air (mean of adjacent segments)
+  double nu = 0.0, nz = 1.0;                // profile normal toward the air (mean of adjacent segments)
   SurfaceKind next = SurfaceKind::kGround;  // kind of the segment that starts here
 };
 
@@ -94,7 +94,8 @@ class Roughness {
   }
   [[nodiscard]] double at(double s_m, double z_m) const {
     double sum = 0.0;
-    for (const auto& w : waves_) sum += w.a * std::sin(w.ks * s_m + w.kz * z_m + w.phase);
+    for (const auto& w : waves_)
+      sum += w.a * std::sin(w.ks * s_m + w.kz * z_m + w.phase);
     return sum;
   }
 
@@ -116,7 +117,8 @@ std::string validate_pit_wall(const PitWallParams& p) {
   if (!(p.length_m > 0.0)) return "length_m must be > 0";
   if (!(p.floor_width_m > 0.0) || !(p.crest_width_m > 0.0)) return "floor_width_m and crest_width_m must be > 0";
   if (!(p.resolution_m > 0.0)) return "resolution_m must be > 0";
-  if (!(p.roughness_m >= 0.0) || !(p.roughness_wavelength_m > 0.0)) return "roughness must be >= 0 with a wavelength > 0";
+  if (!(p.roughness_m >= 0.0) || !(p.roughness_wavelength_m > 0.0))
+    return "roughness must be >= 0 with a wavelength > 0";
   if (!std::isfinite(p.curvature_per_m)) return "curvature_per_m must be finite";
   if (p.curvature_per_m < 0.0 && -1.0 / p.curvature_per_m <= p.floor_width_m) {
     return "a convex wall's radius must exceed floor_width_m";
@@ -126,7 +128,8 @@ std::string validate_pit_wall(const PitWallParams& p) {
   const double profile_m = p.floor_width_m + p.crest_width_m +
                            p.benches * (p.berm_width_m + p.bench_height_m / std::sin(p.face_angle_deg * kDegToRad));
   const double vertices = (p.length_m / p.resolution_m + 2.0) * (profile_m / p.resolution_m + 2.0 * p.benches + 2.0);
-  if (!(vertices <= kMaxSceneVertices)) return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
+  if (!(vertices <= kMaxSceneVertices))
+    return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
   return {};
 }
 

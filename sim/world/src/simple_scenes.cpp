@@ -17,7 +17,8 @@ void add_grid(TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Ve
   const auto base = static_cast<std::uint32_t>(mesh.vertices_m.size());
   for (int i = 0; i <= nu; ++i) {
     for (int j = 0; j <= nv; ++j) {
-      const Eigen::Vector3d x = origin + edge_u * (static_cast<double>(i) / nu) + edge_v * (static_cast<double>(j) / nv);
+      const Eigen::Vector3d x =
+          origin + edge_u * (static_cast<double>(i) / nu) + edge_v * (static_cast<double>(j) / nv);
       mesh.add_vertex(x.cast<float>());
     }
   }
@@ -31,10 +32,14 @@ void add_grid(TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Ve
   }
 }
 
-bool positive(double v) { return v > 0.0 && std::isfinite(v); }
+bool positive(double v) {
+  return v > 0.0 && std::isfinite(v);
+}
 
 // Vertices of a grid over a w x h rectangle at resolution r.
-double grid_vertices(double w, double h, double r) { return (w / r + 2.0) * (h / r + 2.0); }
+double grid_vertices(double w, double h, double r) {
+  return (w / r + 2.0) * (h / r + 2.0);
+}
 
 }  // namespace
 
@@ -43,7 +48,8 @@ std::string validate_plane_wall(const PlaneWallParams& p) {
     return "width_m, height_m and ground_depth_m must be > 0";
   }
   if (!positive(p.resolution_m)) return "resolution_m must be > 0";
-  if (!(p.gap_width_m >= 0.0) || !std::isfinite(p.gap_centre_x_m)) return "gap_width_m must be >= 0 and gap_centre_x_m finite";
+  if (!(p.gap_width_m >= 0.0) || !std::isfinite(p.gap_centre_x_m))
+    return "gap_width_m must be >= 0 and gap_centre_x_m finite";
   if (p.gap_width_m >= p.width_m) return "gap_width_m must be smaller than width_m";
   const double v = grid_vertices(p.width_m, p.height_m + p.ground_depth_m, p.resolution_m);
   if (!(v <= kMaxSceneVertices)) return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
@@ -61,9 +67,11 @@ std::string validate_building(const BuildingParams& p) {
   if (!positive(p.resolution_m)) return "resolution_m must be > 0";
   const double dx = p.x_max_m - p.x_min_m;
   const double dy = p.y_max_m - p.y_min_m;
-  const double v = grid_vertices(2 * (dx + dy), p.height_m, p.resolution_m) + grid_vertices(dx, dy, p.resolution_m) +
-                   grid_vertices(dx + 2 * p.ground_margin_m, dy + 2 * p.ground_margin_m, std::max(p.resolution_m, 20.0));
-  if (!(v <= kMaxSceneVertices)) return "resolution_m is too fine for the building's size (more than 4 million vertices)";
+  const double v =
+      grid_vertices(2 * (dx + dy), p.height_m, p.resolution_m) + grid_vertices(dx, dy, p.resolution_m) +
+      grid_vertices(dx + 2 * p.ground_margin_m, dy + 2 * p.ground_margin_m, std::max(p.resolution_m, 20.0));
+  if (!(v <= kMaxSceneVertices))
+    return "resolution_m is too fine for the building's size (more than 4 million vertices)";
   return {};
 }
 
@@ -77,8 +85,8 @@ TriangleMesh make_plane_wall(const PlaneWallParams& p) {
   auto add_wall = [&](double xa, double xb) {
     if (xb - xa <= 0.0) return;
     add_grid(mesh, {xa, 0.0, 0.0}, {xb - xa, 0.0, 0.0}, up, p.resolution_m, SurfaceKind::kFace);
-    add_grid(mesh, {xa, -p.ground_depth_m, 0.0}, {xb - xa, 0.0, 0.0}, {0.0, p.ground_depth_m, 0.0},
-             p.resolution_m, SurfaceKind::kGround);
+    add_grid(mesh, {xa, -p.ground_depth_m, 0.0}, {xb - xa, 0.0, 0.0}, {0.0, p.ground_depth_m, 0.0}, p.resolution_m,
+             SurfaceKind::kGround);
   };
   if (p.gap_width_m > 0.0) {
     const double g0 = std::clamp(p.gap_centre_x_m - 0.5 * p.gap_width_m, x0, x1);
@@ -105,8 +113,8 @@ TriangleMesh make_building(const BuildingParams& p) {
   add_grid(mesh, {p.x_min_m, p.y_max_m, 0.0}, {0.0, -dy, 0.0}, up, r, SurfaceKind::kFace);
   add_grid(mesh, {p.x_min_m, p.y_min_m, p.height_m}, {dx, 0.0, 0.0}, {0.0, dy, 0.0}, r, SurfaceKind::kRoof);
   const double m = p.ground_margin_m;
-  add_grid(mesh, {p.x_min_m - m, p.y_min_m - m, 0.0}, {dx + 2 * m, 0.0, 0.0}, {0.0, dy + 2 * m, 0.0},
-           std::max(r, 20.0), SurfaceKind::kGround);
+  add_grid(mesh, {p.x_min_m - m, p.y_min_m - m, 0.0}, {dx + 2 * m, 0.0, 0.0}, {0.0, dy + 2 * m, 0.0}, std::max(r, 20.0),
+           SurfaceKind::kGround);
   return mesh;
 }
 

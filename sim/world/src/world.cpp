@@ -46,8 +46,8 @@ bool nearest_callback(RTCPointQueryFunctionArguments* args) {
   auto* q = static_cast<NearestQuery*>(args->userPtr);
   const auto& t = q->mesh->triangles[args->primID];
   const auto& v = q->mesh->vertices_m;
-  const Eigen::Vector3d c = closest_point_on_triangle(q->p, v[t[0]].cast<double>(), v[t[1]].cast<double>(),
-                                                      v[t[2]].cast<double>());
+  const Eigen::Vector3d c =
+      closest_point_on_triangle(q->p, v[t[0]].cast<double>(), v[t[1]].cast<double>(), v[t[2]].cast<double>());
   const double d = (c - q->p).norm();
   if (d < q->best.distance_m) {
     q->best = {c, d, args->primID};
@@ -85,7 +85,8 @@ std::unique_ptr<World> World::create(TriangleMesh mesh, std::string& error) {
   Impl& im = *w->impl_;
   im.device = rtcNewDevice(nullptr);
   if (im.device == nullptr) {
-    error = "Embree: cannot create a device (error " + std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")";
+    error =
+        "Embree: cannot create a device (error " + std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")";
     return nullptr;
   }
   rtcSetDeviceErrorFunction(im.device, on_embree_error, &im.embree_error);
@@ -107,7 +108,8 @@ std::unique_ptr<World> World::create(TriangleMesh mesh, std::string& error) {
     vb[3 * i + 2] = m.vertices_m[i].z();
   }
   for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-    for (std::size_t k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
+    for (std::size_t k = 0; k < 3; ++k)
+      ib[3 * i + k] = m.triangles[i][k];
   }
   rtcCommitGeometry(geom);
   im.scene = rtcNewScene(im.device);
@@ -120,7 +122,8 @@ std::unique_ptr<World> World::create(TriangleMesh mesh, std::string& error) {
     return nullptr;
   }
   im.normals.resize(m.triangles.size());
-  for (std::size_t i = 0; i < m.triangles.size(); ++i) im.normals[i] = m.normal(i).cast<float>();
+  for (std::size_t i = 0; i < m.triangles.size(); ++i)
+    im.normals[i] = m.normal(i).cast<float>();
   return w;
 }
 
@@ -204,7 +207,8 @@ bool World::cast_batch_parallel(std::span<const Ray> rays, std::span<RayHit> hit
   }
   const std::size_t first = std::min(rays.size(), per);
   cast_batch(rays.first(first), hits.first(first));
-  for (auto& w : workers) w.join();
+  for (auto& w : workers)
+    w.join();
   return true;
 }
 

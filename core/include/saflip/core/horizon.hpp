@@ -28,7 +28,6 @@ StepStatus plan_horizon(const NearestSource& surface, const ViewPose& start, con
 /// Extends a horizon whose first `out.size` steps are already planned (e.g. a first step the
 /// mission computed to judge its landmark) up to N steps, from the last reference. Same cost per
 /// step as plan_horizon; a horizon that is empty or already failed is returned unchanged.
-StepStatus extend_horizon(const NearestSource& surface, const SignRule& rule, const ViewParams& params,
-                          Horizon& out);
+StepStatus extend_horizon(const NearestSource& surface, const SignRule& rule, const ViewParams& params, Horizon& out);
 
 }  // namespace saflip::core

@@ -90,8 +90,7 @@ class Mission {
 
   /// One planning cycle. `surface`: the surface of interest; `all_points`: every point of the
   /// same scan (safety's clearance set). No allocation; O(N) queries.
-  const MissionOutput& update(const MissionInput& in, const NearestSource& surface,
-                              const NearestSource& all_points);
+  const MissionOutput& update(const MissionInput& in, const NearestSource& surface, const NearestSource& all_points);
 
   [[nodiscard]] MissionState state() const { return state_; }
   [[nodiscard]] const MissionOutput& output() const { return out_; }

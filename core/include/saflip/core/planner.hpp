@@ -33,11 +33,10 @@ class Planner {
  public:
   /// Sizes everything for scans of at most max_points points and max_rings rings. Allocates.
   /// False on a bad route or parameters (core::check), or zero sizes.
-  bool init(const PlannerParams& params, const MissionRoute& route, std::uint32_t max_points,
-            std::uint32_t max_rings);
+  bool init(const PlannerParams& params, const MissionRoute& route, std::uint32_t max_points, std::uint32_t max_rings);
 
-  /// Filter + both index rebuilds + mission update; `scan.points_sensor` is read during the call only. A scan that does not fit is counted and the
-  /// mission runs on empty sets (no surface -> HOLD). No allocation; O(points + N queries).
+  /// Filter + both index rebuilds + mission update; `scan.points_sensor` is read during the call only. A scan that does
+  /// not fit is counted and the mission runs on empty sets (no surface -> HOLD). No allocation; O(points + N queries).
   const MissionOutput& cycle(const ScanView& scan, const MissionInput& in);
 
   [[nodiscard]] Mission& mission() { return mission_; }

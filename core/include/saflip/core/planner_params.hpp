@@ -14,21 +14,25 @@
 
 namespace saflip::core {
 
-inline constexpr double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
-inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+inline constexpr double deg_to_rad(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
+inline constexpr double rad_to_deg(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
 
 /// Longest horizon a planner is sized for; N is validated against it.
 inline constexpr std::uint32_t kMaxHorizon = 64;
 
 /// The view-pose step (DESIGN 4.1, 4.2).
 struct ViewParams {
-  double d_view_m = 20.0;                   // viewing distance to hold
-  double hfov_rad = deg_to_rad(69.4);       // alpha
-  double vfov_rad = deg_to_rad(45.0);       // beta
-  double gamma_h = 0.8;                     // horizontal overlap, in (0, 1)
-  double gamma_v = 0.8;                     // vertical overlap, in (0, 1)
-  std::uint32_t horizon = 5;                // N, 1..kMaxHorizon
-  double camera_yaw_rad = 0.0;              // psi_cam: camera yaw in base_link (calibration)
+  double d_view_m = 20.0;              // viewing distance to hold
+  double hfov_rad = deg_to_rad(69.4);  // alpha
+  double vfov_rad = deg_to_rad(45.0);  // beta
+  double gamma_h = 0.8;                // horizontal overlap, in (0, 1)
+  double gamma_v = 0.8;                // vertical overlap, in (0, 1)
+  std::uint32_t horizon = 5;           // N, 1..kMaxHorizon
+  double camera_yaw_rad = 0.0;         // psi_cam: camera yaw in base_link (calibration)
 };
 
 enum class FilterMode : std::uint8_t {
@@ -56,8 +60,8 @@ enum class NoSurfaceAction : std::uint8_t {
 };
 
 struct MissionParams {
-  double locality_radius_m = 0.0;     // landmark reached within this; 0 = half a horizontal step
-  double return_tolerance_m = 0.5;    // RETURN is done within this of the start position
+  double locality_radius_m = 0.0;   // landmark reached within this; 0 = half a horizontal step
+  double return_tolerance_m = 0.5;  // RETURN is done within this of the start position
   NoSurfaceAction on_no_surface = NoSurfaceAction::kHoldThenResume;
 };
 
@@ -95,13 +99,13 @@ struct PlannerParams {
 /// needs to refuse.
 enum class ParamsCheck : std::uint8_t {
   kOk,
-  kBadViewDistance,    // d_view must be > clearance_min and finite
-  kBadFov,             // alpha, beta in (0, pi)
-  kBadOverlap,         // gamma in (0, 1)
-  kBadHorizon,         // 1..kMaxHorizon
-  kBadFilter,          // margin >= 0, cone half-angles < pi/2, 0 <= range_min < range_max, band >= 0
-  kBadMission,         // locality >= 0, return tolerance > 0
-  kBadSafety,          // clearance > 0, step_max > 0, ages and timeout > 0, z_min < z_max
+  kBadViewDistance,  // d_view must be > clearance_min and finite
+  kBadFov,           // alpha, beta in (0, pi)
+  kBadOverlap,       // gamma in (0, 1)
+  kBadHorizon,       // 1..kMaxHorizon
+  kBadFilter,        // margin >= 0, cone half-angles < pi/2, 0 <= range_min < range_max, band >= 0
+  kBadMission,       // locality >= 0, return tolerance > 0
+  kBadSafety,        // clearance > 0, step_max > 0, ages and timeout > 0, z_min < z_max
 };
 [[nodiscard]] ParamsCheck check(const PlannerParams& p);
 [[nodiscard]] const char* to_string(ParamsCheck c);

@@ -35,8 +35,8 @@ namespace saflip::core {
 /// The filter's thresholds, precomputed once per parameter set (no trig in the per-point loop).
 struct SurfaceFilter {
   bool keep_all = false;
-  float cos2_h = 0.0F;      // cos^2(alpha/2 + margin)
-  float tan2_v = 0.0F;      // tan^2(beta/2 + margin)
+  float cos2_h = 0.0F;  // cos^2(alpha/2 + margin)
+  float tan2_v = 0.0F;  // tan^2(beta/2 + margin)
   float range_min2 = 0.0F;
   float range_max2 = 0.0F;
   float ground_floor_m = 0.0F;  // lowest r.z kept: -ground_band_m, or -inf when the band is off
@@ -60,7 +60,6 @@ inline bool SurfaceFilter::keep(const Eigen::Vector3f& r, const Eigen::Vector2f&
   const bool above_band = r.z() >= ground_floor_m;
   return keep_all | (in_h & in_v & in_range & above_band);
 }
-
 
 class ScanProcessor {
  public:

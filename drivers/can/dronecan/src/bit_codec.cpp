@@ -14,8 +14,7 @@ bool get_bit(std::span<const std::uint8_t> src, std::size_t i) {
 
 void set_bit(std::span<std::uint8_t> dst, std::size_t i, bool v) {
   const auto mask = static_cast<std::uint8_t>(1U << (7U - i % 8U));
-  dst[i / 8] = v ? static_cast<std::uint8_t>(dst[i / 8] | mask)
-                 : static_cast<std::uint8_t>(dst[i / 8] & ~mask);
+  dst[i / 8] = v ? static_cast<std::uint8_t>(dst[i / 8] | mask) : static_cast<std::uint8_t>(dst[i / 8] & ~mask);
 }
 
 }  // namespace
@@ -41,9 +40,13 @@ void BitWriter::put_unsigned(std::uint64_t value, unsigned bits) {
   bit_pos_ += bits;
 }
 
-void BitWriter::put_f32(float value) { put_unsigned(std::bit_cast<std::uint32_t>(value), 32); }
+void BitWriter::put_f32(float value) {
+  put_unsigned(std::bit_cast<std::uint32_t>(value), 32);
+}
 
-void BitWriter::put_f16(float value) { put_unsigned(f16_from_f32_saturated(value), 16); }
+void BitWriter::put_f16(float value) {
+  put_unsigned(f16_from_f32_saturated(value), 16);
+}
 
 std::uint64_t BitReader::get_unsigned(unsigned bits) {
   if (bits == 0 || bits > 64 || bits > bits_left()) {
@@ -73,8 +76,12 @@ std::int64_t BitReader::get_signed(unsigned bits) {
   return static_cast<std::int64_t>(u);
 }
 
-float BitReader::get_f32() { return std::bit_cast<float>(static_cast<std::uint32_t>(get_unsigned(32))); }
+float BitReader::get_f32() {
+  return std::bit_cast<float>(static_cast<std::uint32_t>(get_unsigned(32)));
+}
 
-float BitReader::get_f16() { return f32_from_f16(static_cast<std::uint16_t>(get_unsigned(16))); }
+float BitReader::get_f16() {
+  return f32_from_f16(static_cast<std::uint16_t>(get_unsigned(16)));
+}
 
 }  // namespace saflip::drivers::can::dronecan

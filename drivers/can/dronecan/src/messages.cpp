@@ -35,7 +35,9 @@ void get_f32s(BitReader& r, std::array<float, N>& v) {
   }
 }
 
-std::size_t finish(const BitWriter& w) { return w.overflow() ? 0 : w.byte_length(); }
+std::size_t finish(const BitWriter& w) {
+  return w.overflow() ? 0 : w.byte_length();
+}
 
 // Solution's non-tail covariance: void4, uint4 length, elements.
 bool get_prefixed_cov(BitReader& r, AhrsSolution::Covariance& c) {

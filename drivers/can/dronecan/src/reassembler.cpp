@@ -8,17 +8,28 @@ namespace saflip::drivers::can::dronecan {
 
 const char* drop_reason_name(DropReason r) {
   switch (r) {
-    case DropReason::kNotDroneCan: return "not_dronecan";
-    case DropReason::kWrongDlc: return "wrong_dlc";
-    case DropReason::kUnknownType: return "unknown_type";
-    case DropReason::kMissingStart: return "missing_start";
-    case DropReason::kWrongToggle: return "wrong_toggle";
-    case DropReason::kBadCrc: return "bad_crc";
-    case DropReason::kOverlong: return "overlong";
-    case DropReason::kTimeout: return "timeout";
-    case DropReason::kAbandoned: return "abandoned";
-    case DropReason::kNoFreeSlot: return "no_free_slot";
-    case DropReason::kCount: break;
+    case DropReason::kNotDroneCan:
+      return "not_dronecan";
+    case DropReason::kWrongDlc:
+      return "wrong_dlc";
+    case DropReason::kUnknownType:
+      return "unknown_type";
+    case DropReason::kMissingStart:
+      return "missing_start";
+    case DropReason::kWrongToggle:
+      return "wrong_toggle";
+    case DropReason::kBadCrc:
+      return "bad_crc";
+    case DropReason::kOverlong:
+      return "overlong";
+    case DropReason::kTimeout:
+      return "timeout";
+    case DropReason::kAbandoned:
+      return "abandoned";
+    case DropReason::kNoFreeSlot:
+      return "no_free_slot";
+    case DropReason::kCount:
+      break;
   }
   return "unknown";
 }
@@ -125,8 +136,8 @@ bool Reassembler::accept(const hal::CanFrame& frame, RxTransfer& out) {
         return false;
       }
       std::copy_n(frame.data.begin(), n_data, single_.begin());
-      out = RxTransfer{id.data_type_id, id.source_node_id, id.priority, tail.transfer_id, frame.t_ns,
-                       std::span<const std::uint8_t>(single_.data(), n_data)};
+      out = RxTransfer{id.data_type_id,  id.source_node_id, id.priority,
+                       tail.transfer_id, frame.t_ns,        std::span<const std::uint8_t>(single_.data(), n_data)};
       ++transfers_;
       return true;
     }
@@ -185,8 +196,8 @@ bool Reassembler::accept(const hal::CanFrame& frame, RxTransfer& out) {
     drop(DropReason::kBadCrc);
     return false;
   }
-  out = RxTransfer{slot->data_type_id, slot->source_node_id, slot->priority, slot->transfer_id,
-                   slot->t_first_ns, payload};
+  out = RxTransfer{slot->data_type_id, slot->source_node_id, slot->priority,
+                   slot->transfer_id,  slot->t_first_ns,     payload};
   ++transfers_;
   return true;
 }

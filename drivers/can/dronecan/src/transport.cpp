@@ -6,10 +6,9 @@
 
 namespace saflip::drivers::can::dronecan {
 
-std::uint32_t message_can_id(std::uint8_t priority, std::uint16_t data_type_id,
-                             std::uint8_t source_node_id) {
-  return (static_cast<std::uint32_t>(priority & 0x1FU) << 24U) |
-         (static_cast<std::uint32_t>(data_type_id) << 8U) | (source_node_id & 0x7FU);
+std::uint32_t message_can_id(std::uint8_t priority, std::uint16_t data_type_id, std::uint8_t source_node_id) {
+  return (static_cast<std::uint32_t>(priority & 0x1FU) << 24U) | (static_cast<std::uint32_t>(data_type_id) << 8U) |
+         (source_node_id & 0x7FU);
 }
 
 CanId parse_can_id(std::uint32_t id) {
@@ -32,20 +31,20 @@ CanId parse_can_id(std::uint32_t id) {
 }
 
 std::uint8_t encode_tail(const TailByte& t) {
-  return static_cast<std::uint8_t>((t.start ? 0x80U : 0U) | (t.end ? 0x40U : 0U) |
-                                   (t.toggle ? 0x20U : 0U) | (t.transfer_id & 0x1FU));
+  return static_cast<std::uint8_t>((t.start ? 0x80U : 0U) | (t.end ? 0x40U : 0U) | (t.toggle ? 0x20U : 0U) |
+                                   (t.transfer_id & 0x1FU));
 }
 
 TailByte decode_tail(std::uint8_t b) {
-  return TailByte{(b & 0x80U) != 0, (b & 0x40U) != 0, (b & 0x20U) != 0,
-                  static_cast<std::uint8_t>(b & 0x1FU)};
+  return TailByte{(b & 0x80U) != 0, (b & 0x40U) != 0, (b & 0x20U) != 0, static_cast<std::uint8_t>(b & 0x1FU)};
 }
 
-std::size_t frames_for_payload(std::size_t len) { return len <= 7 ? 1 : (len + 2 + 6) / 7; }
+std::size_t frames_for_payload(std::size_t len) {
+  return len <= 7 ? 1 : (len + 2 + 6) / 7;
+}
 
 std::size_t encode_message_transfer(const MessageHeader& header, std::uint16_t crc_seed,
-                                    std::span<const std::uint8_t> payload,
-                                    std::span<hal::CanFrame> out) {
+                                    std::span<const std::uint8_t> payload, std::span<hal::CanFrame> out) {
   if (payload.size() > kMaxTransferPayload || header.priority > 31 || header.transfer_id > 31 ||
       header.source_node_id == 0 || header.source_node_id > 127) {
     return 0;

@@ -13,10 +13,14 @@ Eigen::Vector3d vec(const std::array<float, 3>& v) {
 
 hal::ImuHealth from_node_health(std::uint8_t h) {
   switch (h) {
-    case NodeStatus::kHealthOk: return hal::ImuHealth::kOk;
-    case NodeStatus::kHealthWarning: return hal::ImuHealth::kWarning;
-    case NodeStatus::kHealthError: return hal::ImuHealth::kError;
-    default: return hal::ImuHealth::kCritical;
+    case NodeStatus::kHealthOk:
+      return hal::ImuHealth::kOk;
+    case NodeStatus::kHealthWarning:
+      return hal::ImuHealth::kWarning;
+    case NodeStatus::kHealthError:
+      return hal::ImuHealth::kError;
+    default:
+      return hal::ImuHealth::kCritical;
   }
 }
 

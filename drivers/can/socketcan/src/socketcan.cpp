@@ -25,16 +25,23 @@ std::int64_t clock_ns(clockid_t id) {
 
 const char* open_result_name(OpenResult r) {
   switch (r) {
-    case OpenResult::kOk: return "ok";
-    case OpenResult::kBadName: return "bad interface name";
-    case OpenResult::kNoSuchInterface: return "no such CAN interface";
-    case OpenResult::kNoCanSupport: return "kernel has no CAN support";
-    case OpenResult::kSocketError: return "socket error";
+    case OpenResult::kOk:
+      return "ok";
+    case OpenResult::kBadName:
+      return "bad interface name";
+    case OpenResult::kNoSuchInterface:
+      return "no such CAN interface";
+    case OpenResult::kNoCanSupport:
+      return "kernel has no CAN support";
+    case OpenResult::kSocketError:
+      return "socket error";
   }
   return "unknown";
 }
 
-SocketCan::~SocketCan() { close_socket(); }
+SocketCan::~SocketCan() {
+  close_socket();
+}
 
 void SocketCan::close_socket() {
   if (fd_ >= 0) {

@@ -30,8 +30,7 @@ struct CanFrame {
 
 /// True when `len` is a length an FD frame can carry (0..8, 12, 16, 20, 24, 32, 48, 64). O(1).
 [[nodiscard]] constexpr bool is_valid_fd_len(std::size_t len) {
-  return len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 ||
-         len == 64;
+  return len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 || len == 64;
 }
 
 /// Controller state as the error frames report it; vcan stays kActive forever.
@@ -43,16 +42,16 @@ struct CanBusHealth {
   CanBusState state = CanBusState::kDown;
   std::uint64_t rx_frames = 0;
   std::uint64_t tx_frames = 0;
-  std::uint64_t rx_kernel_dropped = 0;    // SO_RXQ_OVFL: frames the kernel dropped for us
-  std::uint64_t rx_malformed = 0;         // reads of an unexpected size
-  std::uint64_t tx_would_block = 0;       // send found no space (ENOBUFS/EAGAIN after retries)
-  std::uint64_t tx_enobufs_retries = 0;   // bounded retries after ENOBUFS
-  std::uint64_t tx_errors = 0;            // any other send failure
-  std::uint64_t error_frames = 0;         // all error frames received
+  std::uint64_t rx_kernel_dropped = 0;   // SO_RXQ_OVFL: frames the kernel dropped for us
+  std::uint64_t rx_malformed = 0;        // reads of an unexpected size
+  std::uint64_t tx_would_block = 0;      // send found no space (ENOBUFS/EAGAIN after retries)
+  std::uint64_t tx_enobufs_retries = 0;  // bounded retries after ENOBUFS
+  std::uint64_t tx_errors = 0;           // any other send failure
+  std::uint64_t error_frames = 0;        // all error frames received
   std::uint64_t bus_off_events = 0;
   std::uint64_t controller_problems = 0;  // CAN_ERR_CRTL: overflow, warning, passive
   std::uint64_t restarted_events = 0;
-  std::uint64_t reopen_count = 0;         // successful reopen after the interface went away
+  std::uint64_t reopen_count = 0;  // successful reopen after the interface went away
 };
 
 class CanBus {

@@ -14,10 +14,10 @@ namespace saflip::hal {
 enum class ImuHealth : std::uint8_t { kOk, kWarning, kError, kCritical, kStale, kNoData };
 
 struct ImuSample {
-  std::int64_t t_ns = 0;  // CLOCK_MONOTONIC ns when the sample was received
+  std::int64_t t_ns = 0;                                      // CLOCK_MONOTONIC ns when the sample was received
   Eigen::Vector3d omega_flu_rad_s = Eigen::Vector3d::Zero();  // angular rate, body FLU
   Eigen::Vector3d f_flu_m_s2 = Eigen::Vector3d::Zero();       // specific force, body FLU
-  ImuHealth health = ImuHealth::kOk;  // device-reported health when the sample arrived
+  ImuHealth health = ImuHealth::kOk;                          // device-reported health when the sample arrived
 };
 
 struct ImuStatus {

@@ -1,6 +1,7 @@
 #pragma once
 // Checked reading of YAML nodes: every accessor either stores a valid value or records one message
-// "FILE:LINE: key 'a.b': expected ..., got ..." and returns false. Shared by saflip's YAML loaders (planner, mission, simulator).
+// "FILE:LINE: key 'a.b': expected ..., got ..." and returns false. Shared by saflip's YAML loaders (planner, mission,
+// simulator).
 
 #include <yaml-cpp/yaml.h>
 
@@ -44,8 +45,8 @@ class Reader {
   bool choice(const YAML::Node& map, const char* key, const std::string& path,
               std::initializer_list<const char*> options, std::string& out);
   /// A sequence of `dims`-number sequences, between min_count and max_count entries.
-  bool tuples(const YAML::Node& map, const char* key, const std::string& path, std::size_t dims,
-              std::size_t min_count, std::size_t max_count, std::vector<std::vector<double>>& out);
+  bool tuples(const YAML::Node& map, const char* key, const std::string& path, std::size_t dims, std::size_t min_count,
+              std::size_t max_count, std::vector<std::vector<double>>& out);
 
   static std::string join(const std::string& path, const char* key);
   static std::string describe(const YAML::Node& n);

@@ -17,9 +17,7 @@ class BitWriter {
 
   /// Appends the low `bits` (1..64) of `value`. Signed values pass their two's complement.
   void put_unsigned(std::uint64_t value, unsigned bits);
-  void put_signed(std::int64_t value, unsigned bits) {
-    put_unsigned(static_cast<std::uint64_t>(value), bits);
-  }
+  void put_signed(std::int64_t value, unsigned bits) { put_unsigned(static_cast<std::uint64_t>(value), bits); }
   /// float32 as its IEEE bits.
   void put_f32(float value);
   /// float16 field (saturated, pydronecan rules).
@@ -47,9 +45,7 @@ class BitReader {
   [[nodiscard]] float get_f32();
   [[nodiscard]] float get_f16();
 
-  [[nodiscard]] std::size_t bits_left() const {
-    return buf_.size() * 8 > bit_pos_ ? buf_.size() * 8 - bit_pos_ : 0;
-  }
+  [[nodiscard]] std::size_t bits_left() const { return buf_.size() * 8 > bit_pos_ ? buf_.size() * 8 - bit_pos_ : 0; }
   [[nodiscard]] bool underflow() const { return underflow_; }
 
  private:

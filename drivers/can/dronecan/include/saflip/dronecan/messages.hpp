@@ -20,13 +20,18 @@ struct NodeStatus {
   static constexpr std::uint64_t kSignature = 0x0F0868D0C1A7C6F1ULL;
   static constexpr std::uint16_t kMaxBytes = 7;
   enum Health : std::uint8_t { kHealthOk = 0, kHealthWarning = 1, kHealthError = 2, kHealthCritical = 3 };
-  enum Mode : std::uint8_t { kModeOperational = 0, kModeInitialization = 1, kModeMaintenance = 2,
-                             kModeSoftwareUpdate = 3, kModeOffline = 7 };
+  enum Mode : std::uint8_t {
+    kModeOperational = 0,
+    kModeInitialization = 1,
+    kModeMaintenance = 2,
+    kModeSoftwareUpdate = 3,
+    kModeOffline = 7
+  };
 
   std::uint32_t uptime_sec = 0;
-  std::uint8_t health = kHealthOk;  // uint2
+  std::uint8_t health = kHealthOk;       // uint2
   std::uint8_t mode = kModeOperational;  // uint3
-  std::uint8_t sub_mode = 0;  // uint3
+  std::uint8_t sub_mode = 0;             // uint3
   std::uint16_t vendor_specific_status_code = 0;
 };
 
@@ -37,12 +42,12 @@ struct RawImu {
   static constexpr std::uint16_t kMaxBytes = 120;
   static constexpr std::size_t kMaxCovariance = 36;
 
-  std::uint64_t timestamp_usec = 0;  // truncated uint56, 0 = unknown
-  float integration_interval = 0.0F;  // s; <= 0: integrals unavailable
-  std::array<float, 3> rate_gyro_latest{};  // rad/s (float16 on the wire)
-  std::array<float, 3> rate_gyro_integral{};  // rad
-  std::array<float, 3> accelerometer_latest{};  // m/s^2 (float16 on the wire)
-  std::array<float, 3> accelerometer_integral{};  // m/s
+  std::uint64_t timestamp_usec = 0;                // truncated uint56, 0 = unknown
+  float integration_interval = 0.0F;               // s; <= 0: integrals unavailable
+  std::array<float, 3> rate_gyro_latest{};         // rad/s (float16 on the wire)
+  std::array<float, 3> rate_gyro_integral{};       // rad
+  std::array<float, 3> accelerometer_latest{};     // m/s^2 (float16 on the wire)
+  std::array<float, 3> accelerometer_integral{};   // m/s
   std::array<float, kMaxCovariance> covariance{};  // float16[<=36], tail array
   std::uint8_t covariance_len = 0;
 };

@@ -70,9 +70,7 @@ class Reassembler {
   /// O(kSlots); no allocation.
   void expire(std::int64_t now_ns);
 
-  [[nodiscard]] std::uint64_t dropped(DropReason r) const {
-    return drops_[static_cast<std::size_t>(r)];
-  }
+  [[nodiscard]] std::uint64_t dropped(DropReason r) const { return drops_[static_cast<std::size_t>(r)]; }
   [[nodiscard]] std::uint64_t dropped_total() const;
   [[nodiscard]] std::uint64_t transfers() const { return transfers_; }
   [[nodiscard]] std::size_t slots_in_use() const;
@@ -85,7 +83,7 @@ class Reassembler {
     std::uint8_t priority = 0;
     std::uint8_t transfer_id = 0;
     bool next_toggle = false;
-    std::uint16_t crc = 0;       // transmitted transfer CRC
+    std::uint16_t crc = 0;  // transmitted transfer CRC
     std::uint16_t crc_seed = 0;
     std::uint16_t max_len = 0;
     std::uint16_t len = 0;

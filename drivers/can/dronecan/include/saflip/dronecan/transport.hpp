@@ -60,7 +60,6 @@ struct MessageHeader {
 /// of frames written, or 0 when `out` is too small, the payload exceeds kMaxTransferPayload or a
 /// header field is out of range. No allocation; O(len).
 [[nodiscard]] std::size_t encode_message_transfer(const MessageHeader& header, std::uint16_t crc_seed,
-                                                  std::span<const std::uint8_t> payload,
-                                                  std::span<hal::CanFrame> out);
+                                                  std::span<const std::uint8_t> payload, std::span<hal::CanFrame> out);
 
 }  // namespace saflip::drivers::can::dronecan

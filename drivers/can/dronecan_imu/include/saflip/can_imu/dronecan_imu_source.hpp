@@ -20,19 +20,19 @@
 namespace saflip::drivers::can::dronecan {
 
 struct ImuSourceConfig {
-  std::uint8_t imu_node_id = 0;              // the node whose RawIMU is used (1..127)
-  std::int64_t stale_after_ns = 100'000'000;  // no RawIMU for this long -> kStale
-  std::uint8_t own_node_id = 0;              // saflip's node id for NodeStatus; 0: don't publish
+  std::uint8_t imu_node_id = 0;                        // the node whose RawIMU is used (1..127)
+  std::int64_t stale_after_ns = 100'000'000;           // no RawIMU for this long -> kStale
+  std::uint8_t own_node_id = 0;                        // saflip's node id for NodeStatus; 0: don't publish
   std::int64_t node_offline_after_ns = 3'000'000'000;  // DroneCAN: offline after 3 s of silence
 };
 
 /// Counters beyond hal::ImuStatus, for logs and tests.
 struct ImuSourceCounters {
   std::uint64_t raw_imu_transfers = 0;
-  std::uint64_t lost_transfers = 0;     // from transfer-ID gaps
-  std::uint64_t decode_failures = 0;    // complete transfers whose payload did not decode
-  std::uint64_t other_nodes = 0;        // RawIMU transfers from nodes other than imu_node_id
-  std::uint64_t ring_overflows = 0;     // samples dropped because poll() was called too rarely
+  std::uint64_t lost_transfers = 0;   // from transfer-ID gaps
+  std::uint64_t decode_failures = 0;  // complete transfers whose payload did not decode
+  std::uint64_t other_nodes = 0;      // RawIMU transfers from nodes other than imu_node_id
+  std::uint64_t ring_overflows = 0;   // samples dropped because poll() was called too rarely
   std::uint64_t node_status_received = 0;
 };
 

@@ -79,8 +79,7 @@ class SocketCan final : public hal::CanBus {
   void close_socket();
   void on_down(int err);
   void maybe_recover();
-  void handle_cmsgs(msghdr& msg, std::int64_t realtime_to_mono_ns, std::int64_t now_mono_ns,
-                    std::int64_t& t_ns);
+  void handle_cmsgs(msghdr& msg, std::int64_t realtime_to_mono_ns, std::int64_t now_mono_ns, std::int64_t& t_ns);
 
   SocketCanConfig cfg_;
   std::array<char, IFNAMSIZ> name_{};

@@ -25,9 +25,9 @@ std::uint32_t crc32_update(std::uint32_t crc, std::span<const std::uint8_t> data
 class McapWriter {
  public:
   struct Options {
-    std::string profile;                  // "" : no well-known profile (JSON channels need none)
+    std::string profile;  // "" : no well-known profile (JSON channels need none)
     std::string library = "saflip";
-    std::size_t chunk_size = 1U << 20U;   // flush a chunk once its records reach this many bytes
+    std::size_t chunk_size = 1U << 20U;  // flush a chunk once its records reach this many bytes
   };
 
   McapWriter() = default;
@@ -48,8 +48,7 @@ class McapWriter {
 
   /// Appends a message (sequence numbers count per channel). False for an unknown channel or a
   /// closed writer (counted in refused_messages()).
-  bool write(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
-             std::string_view data);
+  bool write(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns, std::string_view data);
 
   /// Flushes the last chunk, writes Data End, Summary, Summary Offsets, Footer and magic.
   /// False with a message on an I/O error. Idempotent.
@@ -72,8 +71,8 @@ class McapWriter {
   std::string path_;
   Options options_;
   bool io_error_ = false;
-  std::uint64_t offset_ = 0;      // bytes written so far
-  std::uint32_t data_crc_ = 0;    // running CRC while in the data section
+  std::uint64_t offset_ = 0;    // bytes written so far
+  std::uint32_t data_crc_ = 0;  // running CRC while in the data section
   bool in_data_section_ = true;
 
   std::vector<std::vector<std::uint8_t>> schema_records_;   // for the summary, by id - 1
@@ -82,7 +81,8 @@ class McapWriter {
   std::vector<std::uint64_t> channel_counts_;
 
   std::vector<std::uint8_t> chunk_;  // uncompressed records of the open chunk
-  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  // channel -> (time, offset)
+  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>>
+      chunk_index_;  // channel -> (time, offset)
   std::uint64_t chunk_start_time_ = 0, chunk_end_time_ = 0;
   bool chunk_has_messages_ = false;
   std::vector<ChunkIndex> chunk_indexes_;

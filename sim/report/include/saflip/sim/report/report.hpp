@@ -41,8 +41,8 @@ std::string error_colour(std::optional<double> error_m);
 struct ReportCapture {
   double t_s = 0.0;
   core::ViewPose pose;
-  std::optional<double> d_true_m;                  // true viewing distance (nullopt: no surface in view)
-  std::optional<double> viewing_distance_error_m;  // |d_true - d_view|
+  std::optional<double> d_true_m;                   // true viewing distance (nullopt: no surface in view)
+  std::optional<double> viewing_distance_error_m;   // |d_true - d_view|
   std::vector<Eigen::Vector2d> footprint_unrolled;  // (s, z) polygon; empty when it missed the face
 };
 
@@ -53,7 +53,7 @@ struct ReportEvent {
 
 struct ReportData {
   std::string title;
-  std::vector<Eigen::Vector3d> path_m;           // true path
+  std::vector<Eigen::Vector3d> path_m;  // true path
   std::vector<Eigen::Vector3d> landmarks_m;
   std::vector<std::vector<Eigen::Vector2d>> top_view_outlines_xy;  // e.g. toe and crest lines
   FaceUnroller unroller{{}};
@@ -63,7 +63,7 @@ struct ReportData {
   double gamma_h = 0.8;
   std::vector<double> forward_overlaps;
   std::vector<double> side_overlaps;
-  nlohmann::json metrics;                        // the metrics.json object
+  nlohmann::json metrics;  // the metrics.json object
   std::vector<ReportEvent> events;
 };
 

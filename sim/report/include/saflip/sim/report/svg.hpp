@@ -34,7 +34,8 @@ class Plot {
   void circle(const Eigen::Vector2d& p, double radius_px, std::string_view fill, std::string_view title = "");
   void square(const Eigen::Vector2d& p, double half_px, std::string_view fill, std::string_view title = "");
   /// Axis-aligned rectangle in data coordinates (histogram bars).
-  void rect(double x0, double y0, double x1, double y1, std::string_view fill, double opacity, std::string_view title = "");
+  void rect(double x0, double y0, double x1, double y1, std::string_view fill, double opacity,
+            std::string_view title = "");
   void text(const Eigen::Vector2d& p, std::string_view text, std::string_view anchor = "start", int size_px = 11,
             double dx_px = 0, double dy_px = 0);
   /// Text at a pixel position (legends).

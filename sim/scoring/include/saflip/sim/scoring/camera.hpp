@@ -18,7 +18,7 @@ namespace saflip::sim {
 struct CameraModel {
   double hfov_rad = 69.4 * std::numbers::pi / 180.0;  // alpha (paper default)
   double vfov_rad = 45.0 * std::numbers::pi / 180.0;  // beta
-  double yaw_in_body_rad = 0.0;                        // psi_cam from calibration
+  double yaw_in_body_rad = 0.0;                       // psi_cam from calibration
 };
 
 /// The camera's axes in map for a vehicle at `body`: forward (optical axis), left, up.
@@ -35,9 +35,13 @@ struct CameraFrame {
 };
 
 /// Cell-centred image grid coordinate i of n: -1 + (2 i + 1) / n.
-inline double grid_centre(int i, int n) { return -1.0 + (2.0 * i + 1.0) / n; }
+inline double grid_centre(int i, int n) {
+  return -1.0 + (2.0 * i + 1.0) / n;
+}
 /// Edge-inclusive image grid coordinate i of n (n >= 2): -1 + 2 i / (n - 1).
-inline double grid_edge(int i, int n) { return -1.0 + 2.0 * i / (n - 1); }
+inline double grid_edge(int i, int n) {
+  return -1.0 + 2.0 * i / (n - 1);
+}
 
 /// Where the image border meets the surface: `per_edge` rays along each of the four edges,
 /// counter-clockwise from the bottom-left corner; rays that miss (or hit beyond max_range_m) are

@@ -24,8 +24,8 @@ struct Capture {
   int sweep = 0;                   // mission sweep (row) the view pose belongs to; < 0: none
                                    // (transit, vertical overlap switch): no overlap pairs
   std::int64_t t_ns = 0;
-  core::ViewPose pose;             // true vehicle pose when the image was taken
-  core::ViewPose reference;        // the view pose it was aiming for
+  core::ViewPose pose;       // true vehicle pose when the image was taken
+  core::ViewPose reference;  // the view pose it was aiming for
 };
 
 class CaptureDetector {

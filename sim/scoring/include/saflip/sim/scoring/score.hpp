@@ -18,10 +18,10 @@ namespace saflip::sim {
 struct ScoringParams {
   CameraModel camera;
   double d_view_m = 20.0;
-  double max_range_m = 120.0;      // camera rays beyond this see nothing
-  double coverage_factor = 1.5;    // a sample counts when seen from within factor x d_view
-  double home_tolerance_m = 1.0;   // "returned home": final true position this close to the start
-  int distance_grid = 17;  // per refinement level (true_viewing_distance)
+  double max_range_m = 120.0;     // camera rays beyond this see nothing
+  double coverage_factor = 1.5;   // a sample counts when seen from within factor x d_view
+  double home_tolerance_m = 1.0;  // "returned home": final true position this close to the start
+  int distance_grid = 17;         // per refinement level (true_viewing_distance)
   int overlap_grid_u = 48;
   int overlap_grid_v = 32;
 };
@@ -37,7 +37,7 @@ struct FlightScore {
   Stats viewing_distance_error_m;         // |d_true - d_view| over captures with a surface in view
   Stats forward_overlap;
   Stats side_overlap;
-  double coverage = 0.0;                  // NaN when the ROI has no samples
+  double coverage = 0.0;  // NaN when the ROI has no samples
   double min_clearance_m = 0.0;
   double path_length_m = 0.0;
   bool returned_home = false;

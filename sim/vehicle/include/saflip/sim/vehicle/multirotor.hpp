@@ -24,30 +24,30 @@
 namespace saflip::sim {
 
 struct VehicleLimits {
-  double speed_max_mps = 4.0;           // horizontal
+  double speed_max_mps = 4.0;  // horizontal
   double vertical_speed_max_mps = 2.0;
   double accel_max_mps2 = 2.0;
   double yaw_rate_max_rps = 45.0 * std::numbers::pi / 180.0;
 };
 
 struct TrackingGains {
-  double position_per_s = 1.0;      // velocity setpoint per metre of position error
-  double velocity_per_s = 3.0;      // acceleration per m/s of velocity error
+  double position_per_s = 1.0;  // velocity setpoint per metre of position error
+  double velocity_per_s = 3.0;  // acceleration per m/s of velocity error
   double velocity_integral_per_s2 = 1.5;
-  double yaw_per_s = 2.0;           // yaw rate per radian of yaw error
+  double yaw_per_s = 2.0;  // yaw rate per radian of yaw error
 };
 
 struct WindParams {
   Eigen::Vector3d mean_mps = Eigen::Vector3d::Zero();
-  double gust_std_mps = 0.0;          // per horizontal axis; vertical gusts are a third of it
+  double gust_std_mps = 0.0;  // per horizontal axis; vertical gusts are a third of it
   double gust_time_constant_s = 3.0;
-  double drag_per_s = 0.3;            // acceleration per m/s of wind
+  double drag_per_s = 0.3;  // acceleration per m/s of wind
   std::uint64_t seed = 1;
 };
 
 struct EstimateNoise {
-  double position_std_m = 0.03;     // white
-  double bias_std_m = 0.05;         // slowly wandering bias (Gauss-Markov), per axis
+  double position_std_m = 0.03;  // white
+  double bias_std_m = 0.05;      // slowly wandering bias (Gauss-Markov), per axis
   double bias_time_constant_s = 30.0;
   double yaw_std_rad = 0.3 * std::numbers::pi / 180.0;
   std::uint64_t seed = 2;

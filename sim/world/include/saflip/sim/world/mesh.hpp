@@ -20,9 +20,9 @@ namespace saflip::sim {
 enum class SurfaceKind : std::uint8_t { kUnknown = 0, kFace = 1, kBerm = 2, kGround = 3, kRoof = 4 };
 
 struct TriangleMesh {
-  std::vector<Eigen::Vector3f> vertices_m;               // in map (ENU), metres
-  std::vector<std::array<std::uint32_t, 3>> triangles;   // indices into vertices_m
-  std::vector<SurfaceKind> kinds;                         // one per triangle
+  std::vector<Eigen::Vector3f> vertices_m;              // in map (ENU), metres
+  std::vector<std::array<std::uint32_t, 3>> triangles;  // indices into vertices_m
+  std::vector<SurfaceKind> kinds;                       // one per triangle
 
   [[nodiscard]] std::size_t triangle_count() const { return triangles.size(); }
 
@@ -31,8 +31,8 @@ struct TriangleMesh {
   /// Appends triangle (a, b, c) counter-clockwise seen from the open air. O(1) amortised.
   void add_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, SurfaceKind kind);
   /// Appends the quad a-b-c-d (counter-clockwise seen from the air) as two triangles.
-  void add_quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                const Eigen::Vector3f& d, SurfaceKind kind);
+  void add_quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, const Eigen::Vector3f& d,
+                SurfaceKind kind);
   /// Appends another mesh (its indices shifted). O(other).
   void append(const TriangleMesh& other);
 

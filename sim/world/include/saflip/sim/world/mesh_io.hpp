@@ -9,8 +9,8 @@
 namespace saflip::sim {
 
 struct MeshLoadOptions {
-  double scale = 1.0;     // file units to metres
-  bool y_up = false;      // true for files exported Y-up (many DCC tools): rotated to Z-up ENU
+  double scale = 1.0;  // file units to metres
+  bool y_up = false;   // true for files exported Y-up (many DCC tools): rotated to Z-up ENU
 };
 
 /// Loads every mesh of the file, with node transforms applied, into one TriangleMesh in map

@@ -20,16 +20,16 @@ namespace saflip::sim {
 /// Bench geometry. Defaults: a hard-rock open pit (12 m benches, 70 deg faces, 8 m berms).
 struct PitWallParams {
   double bench_height_m = 12.0;
-  double face_angle_deg = 70.0;      // face inclination from horizontal
+  double face_angle_deg = 70.0;  // face inclination from horizontal
   double berm_width_m = 8.0;
   int benches = 3;
-  double length_m = 240.0;           // along the toe line, centred on s = 0
-  double floor_width_m = 60.0;       // flat pit floor in front of the toe
-  double crest_width_m = 20.0;       // flat ground behind the top crest
-  double curvature_per_m = 0.0;      // 1 / plan radius of the toe line
-  double roughness_m = 0.3;          // RMS displacement along the surface normal
+  double length_m = 240.0;       // along the toe line, centred on s = 0
+  double floor_width_m = 60.0;   // flat pit floor in front of the toe
+  double crest_width_m = 20.0;   // flat ground behind the top crest
+  double curvature_per_m = 0.0;  // 1 / plan radius of the toe line
+  double roughness_m = 0.3;      // RMS displacement along the surface normal
   double roughness_wavelength_m = 6.0;
-  double resolution_m = 2.0;         // largest triangle edge before roughness
+  double resolution_m = 2.0;  // largest triangle edge before roughness
   std::uint64_t seed = 1;
 };
 
@@ -77,7 +77,7 @@ struct PlaneWallParams {
   double ground_depth_m = 80.0;
   double gap_width_m = 0.0;
   double gap_centre_x_m = 0.0;
-  double resolution_m = 10.0;   // wall split into cells this size (keeps triangles small)
+  double resolution_m = 10.0;  // wall split into cells this size (keeps triangles small)
 };
 /// Why `p` cannot make a wall (non-positive sizes, gap outside the wall, too many vertices), or empty.
 std::string validate_plane_wall(const PlaneWallParams& p);

@@ -27,7 +27,7 @@ struct Ray {
 struct RayHit {
   float distance = std::numeric_limits<float>::infinity();  // ray parameter t; inf when missed
   std::uint32_t triangle = std::numeric_limits<std::uint32_t>::max();
-  Eigen::Vector3f normal = Eigen::Vector3f::Zero();          // unit geometric normal of the mesh winding
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit geometric normal of the mesh winding
 
   [[nodiscard]] bool hit() const { return distance < std::numeric_limits<float>::infinity(); }
 };
@@ -83,7 +83,7 @@ class World {
 
 /// Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
 /// No allocation, O(1). Exposed for its test.
-Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c);
 
 }  // namespace saflip::sim

@@ -1,0 +1,16 @@
+# Fails when any C++ file of the project differs from what clang-format makes of it.
+set(files)
+foreach(dir core hal drivers rt_loop sim tests bench)
+  file(GLOB_RECURSE found ${ROOT}/${dir}/*.cpp ${ROOT}/${dir}/*.hpp)
+  list(APPEND files ${found})
+endforeach()
+list(LENGTH files n)
+if(n EQUAL 0)
+  message(FATAL_ERROR "no sources found under ${ROOT}")
+endif()
+execute_process(COMMAND ${CLANG_FORMAT} --dry-run --Werror --style=file ${files}
+                WORKING_DIRECTORY ${ROOT} RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "clang-format: these files need formatting (run clang-format -i):\n${err}")
+endif()
+message(STATUS "clang-format: ${n} files clean")
