@@ -14,9 +14,11 @@ function(saflip_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(SAFLIP_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=undefined
-                                             -fno-omit-frame-pointer)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # No vptr check: real-time targets are built without RTTI, and UBSan's vptr check in the code
+    # that calls their virtual functions would find no type information to check against.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr
+                                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr)
   endif()
 endfunction()
 

@@ -46,13 +46,18 @@ void SimVelodyne::advance(std::int64_t t_from_ns, std::int64_t t_to_ns, const co
 void SimVelodyne::emit_packet(std::int64_t t_ns, const core::Transform& T_map_sensor) {
   const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
   const Eigen::Vector3f origin = T_map_sensor.translation().cast<float>();
-  const double cdeg_per_column = azimuth_step_cdeg_ / static_cast<double>(kColumns);
+  // Each laser fires at its own time (block, sequence, laser offsets): its beam points where the
+  // head has turned by then, which is the azimuth the decoder interpolates for that point.
+  const double cdeg_per_ns = azimuth_step_cdeg_ / period_ns_;
+  const auto& laser_of_ring = v::laser_of_ring(cfg_.encoder.model);
   for (std::size_t c = 0; c < kColumns; ++c) {
-    // The encoder spaces firing sequences evenly in time, so the decoder interpolates this azimuth.
-    const double az = (azimuth_cdeg_ + cdeg_per_column * static_cast<double>(c)) * std::numbers::pi / 18000.0;
-    const auto ca = static_cast<float>(std::cos(az));
-    const auto sa = static_cast<float>(std::sin(az));
+    const auto block = static_cast<std::uint32_t>(c / 2);
+    const auto seq = static_cast<std::uint32_t>(c % 2);
     for (std::size_t r = 0; r < v::kLasers; ++r) {
+      const double t_fire_ns = static_cast<double>(v::firing_offset_ns(block, seq, laser_of_ring[r]));
+      const double az = (azimuth_cdeg_ + cdeg_per_ns * t_fire_ns) * std::numbers::pi / 18000.0;
+      const auto ca = static_cast<float>(std::cos(az));
+      const auto sa = static_cast<float>(std::sin(az));
       // REP-103 sensor frame, azimuth clockwise seen from above (DESIGN 5).
       const Eigen::Vector3f d_sensor(cos_w_[r] * ca, -cos_w_[r] * sa, sin_w_[r]);
       Ray& ray = rays_[c * v::kLasers + r];
