@@ -4,6 +4,8 @@
 // same process, so their ratio holds on a noisy machine.
 #include <benchmark/benchmark.h>
 
+#include "cloud_adaptor.hpp"
+
 #include <map>
 #include <nanoflann.hpp>
 #include <string>
@@ -14,7 +16,7 @@
 
 namespace {
 
-using Cloud = std::vector<Eigen::Vector3f>;
+using saflip::bench::Cloud;
 
 struct Scene {
   saflip::test::SyntheticScanConfig cfg;
@@ -55,17 +57,8 @@ void bm_saflip(benchmark::State& state, std::uint32_t points, std::uint32_t quer
   state.counters["points"] = static_cast<double>(points);
 }
 
-struct CloudAdaptor {
-  const Cloud* pts;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
-  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*pts)[i][static_cast<int>(dim)]; }
-  template <class Bbox>
-  bool kdtree_get_bbox(Bbox& /*bb*/) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3,
-                                                   std::uint32_t>;
+using saflip::bench::CloudAdaptor;
+using saflip::bench::KdTree;
 
 void bm_nanoflann(benchmark::State& state, std::uint32_t points, std::uint32_t queries, std::size_t leaf) {
   const Scene& s = scene(points, queries);

@@ -7,6 +7,8 @@
 // Both run in the same process so their ratio holds on a noisy machine.
 #include <benchmark/benchmark.h>
 
+#include "cloud_adaptor.hpp"
+
 #include <map>
 #include <memory>
 #include <nanoflann.hpp>
@@ -20,7 +22,7 @@ namespace {
 
 using saflip::core::MissionInput;
 using saflip::core::ViewPose;
-using Cloud = std::vector<Eigen::Vector3f>;
+using saflip::bench::Cloud;
 
 struct Scan {
   saflip::test::SyntheticScanConfig cfg;
@@ -95,17 +97,8 @@ void bm_planner_cycle(benchmark::State& state, std::uint32_t points, std::uint32
 
 // --- the nanoflann pipeline -----------------------------------------------------------------------
 
-struct CloudAdaptor {
-  const Cloud* pts;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
-  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*pts)[i][static_cast<int>(dim)]; }
-  template <class Bbox>
-  bool kdtree_get_bbox(Bbox& /*bb*/) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3,
-                                                   std::uint32_t>;
+using saflip::bench::CloudAdaptor;
+using saflip::bench::KdTree;
 
 // nanoflann behind the planner's interface; any_within is the exact nearest within the radius, as
 // radiusSearch would allocate its result vector.

@@ -1,3 +1,4 @@
+#include "drain.hpp"
 #include "saflip/lidar_source/packet_lidar_source.hpp"
 
 namespace saflip::drivers::lidar_source {
@@ -20,29 +21,10 @@ bool OusterSource::init(const ouster::SensorInfo& info, hal::DatagramSource& sou
 }
 
 hal::LidarPoll OusterSource::poll(hal::LidarScan& out) {
-  if (source_ == nullptr) {
-    return hal::LidarPoll::kError;
-  }
-  bool delivered = false;
-  for (std::uint32_t b = 0; b < limits_.max_batches_per_poll; ++b) {
-    const int n = source_->receive();
-    if (n < 0) {
-      ++counters_.source_errors;
-      return delivered ? hal::LidarPoll::kScan : hal::LidarPoll::kError;
-    }
-    if (n == 0) {
-      break;
-    }
-    for (int i = 0; i < n; ++i) {
-      const hal::Datagram d = source_->datagram(static_cast<std::size_t>(i));
-      // The assembler checks and counts the packet itself (it owns the drop reasons).
-      if (assembler_.add(d.payload, d.t_ns) && out.copy_from(assembler_.completed())) {
-        counters_.superseded_scans += delivered ? 1U : 0U;
-        delivered = true;
-      }
-    }
-  }
-  return delivered ? hal::LidarPoll::kScan : hal::LidarPoll::kNothing;
+  // The assembler checks and counts each packet itself (it owns the drop reasons).
+  return detail::drain(source_, limits_, counters_, [&](const hal::Datagram& d) {
+    return assembler_.add(d.payload, d.t_ns) && out.copy_from(assembler_.completed());
+  });
 }
 
 }  // namespace saflip::drivers::lidar_source

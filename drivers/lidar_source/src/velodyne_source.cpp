@@ -1,3 +1,4 @@
+#include "drain.hpp"
 #include "saflip/lidar_source/packet_lidar_source.hpp"
 
 namespace saflip::drivers::lidar_source {
@@ -10,34 +11,15 @@ bool VelodyneSource::init(const velodyne::ScanConfig& cfg, hal::DatagramSource& 
 }
 
 hal::LidarPoll VelodyneSource::poll(hal::LidarScan& out) {
-  if (source_ == nullptr) {
-    return hal::LidarPoll::kError;
-  }
-  bool delivered = false;
-  for (std::uint32_t b = 0; b < limits_.max_batches_per_poll; ++b) {
-    const int n = source_->receive();
-    if (n < 0) {
-      ++counters_.source_errors;
-      return delivered ? hal::LidarPoll::kScan : hal::LidarPoll::kError;
+  return detail::drain(source_, limits_, counters_, [&](const hal::Datagram& d) {
+    velodyne::Packet pkt;
+    hal::LidarDrop why = hal::LidarDrop::kWrongSize;
+    if (!velodyne::decode_packet(d.payload, assembler_.config().model, pkt, why)) {
+      assembler_.counters().count(why);  // add() counts the packets it receives
+      return false;
     }
-    if (n == 0) {
-      break;
-    }
-    for (int i = 0; i < n; ++i) {
-      const hal::Datagram d = source_->datagram(static_cast<std::size_t>(i));
-      velodyne::Packet pkt;
-      hal::LidarDrop why = hal::LidarDrop::kWrongSize;
-      if (!velodyne::decode_packet(d.payload, assembler_.config().model, pkt, why)) {
-        assembler_.counters().count(why);  // add() counts the packets it receives
-        continue;
-      }
-      if (assembler_.add(pkt, d.t_ns) && out.copy_from(assembler_.completed())) {
-        counters_.superseded_scans += delivered ? 1U : 0U;
-        delivered = true;
-      }
-    }
-  }
-  return delivered ? hal::LidarPoll::kScan : hal::LidarPoll::kNothing;
+    return assembler_.add(pkt, d.t_ns) && out.copy_from(assembler_.completed());
+  });
 }
 
 }  // namespace saflip::drivers::lidar_source
