@@ -20,9 +20,9 @@
 
 namespace {
 
+using saflip::bench::Cloud;
 using saflip::core::MissionInput;
 using saflip::core::ViewPose;
-using saflip::bench::Cloud;
 
 struct Scan {
   saflip::test::SyntheticScanConfig cfg;
