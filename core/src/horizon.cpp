@@ -6,8 +6,13 @@ namespace saflip::core {
 
 namespace {
 
-StepStatus plan_steps(const NearestSource& surface, ViewPose from, const Eigen::Vector3d* prev_nu_y,
-                      const SignRule& rule, const ViewParams& params, Horizon& out) {
+// Each predicted step carries the directions and phase the one before it leaves (SignRule::after),
+// as the mission does between cycles, so the horizon drawn is the path that will be flown.
+StepStatus plan_steps(const NearestSource& surface, ViewPose from, const Eigen::Vector3d* prev_nu_y, SignRule rule,
+                      const ViewParams& params, Horizon& out) {
+  if (out.size > 0) {
+    rule = rule.after(out.steps[out.size - 1].decision.signs);
+  }
   const std::uint32_t n = std::min(params.horizon, kMaxHorizon);
   for (std::uint32_t k = out.size; k < n; ++k) {
     ViewStep& step = out.steps[k];
@@ -17,6 +22,7 @@ StepStatus plan_steps(const NearestSource& surface, ViewPose from, const Eigen::
       return out.status;
     }
     ++out.size;
+    rule = rule.after(step.decision.signs);
     from = step.ref;
     prev_nu_y = &step.frame.nu_y;
   }

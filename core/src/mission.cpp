@@ -82,6 +82,7 @@ void Mission::reset() {
   landmark_ = 0;
   return_direct_ = false;
   sweep_ = Sweep::kNone;
+  directions_ = Signs{0, 0};
   horizon_.size = 0;
   out_.state = MissionState::kIdle;
   out_.has_reference = false;
@@ -98,6 +99,7 @@ bool Mission::start(std::int64_t t_ns, const ViewPose& vehicle) {
   }
   start_ = vehicle;
   landmark_ = 0;
+  new_target();
   transition(MissionState::kTransit, EventReason::kStarted, t_ns);
   return true;
 }
@@ -184,8 +186,22 @@ void Mission::plan_straight(const ViewPose& from, const Eigen::Vector3d& target,
   horizon_.size = 0;
 }
 
+SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
+  SignRule rule = SignRule::toward(target_map_m, params_.mission.locality_radius_m);
+  rule.vertical_phase = sweep_ == Sweep::kVertical;
+  rule.h_direction = directions_.h;
+  rule.v_direction = directions_.v;
+  return rule;
+}
+
 void Mission::publish_horizon(std::int64_t t_ns) {
-  note_sweep(horizon_.steps[0].decision.signs, t_ns);
+  const Signs& taken = horizon_.steps[0].decision.signs;
+  note_sweep(taken, t_ns);
+  if (taken.h != 0) {
+    directions_.h = taken.h;
+  } else if (taken.v != 0) {
+    directions_.v = taken.v;
+  }
   for (std::uint32_t k = 0; k < horizon_.size; ++k) {
     out_.references[k] = horizon_.steps[k].ref;
   }
@@ -198,8 +214,7 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
   ViewStep& first = horizon_.steps[0];
   // Each pass either breaks or advances the landmark, so the loop ends within count + 1 passes.
   for (std::uint32_t pass = 0; pass <= route_.count; ++pass) {
-    rule = SignRule::toward(route_.waypoints_map_m[landmark_], params_.mission.locality_radius_m);
-    rule.vertical_phase = sweep_ == Sweep::kVertical;
+    rule = rule_toward(route_.waypoints_map_m[landmark_]);
     rule.max_landmark_depth_m = params_.view.d_view_m;
     first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
     out_.surface = first.status;
@@ -211,6 +226,7 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
       break;
     }
     ++landmark_;
+    new_target();
     if (state_ == MissionState::kTransit) {
       transition(MissionState::kInspect, EventReason::kFirstLandmarkReached, in.t_ns);
     } else {
@@ -219,6 +235,7 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
     if (landmark_ >= route_.count) {
       landmark_ = route_.count - 1;
       return_direct_ = false;
+      new_target();
       transition(MissionState::kReturn, EventReason::kAllLandmarksReached, in.t_ns);
       return Attempt{true, EventReason::kNoSurface};
     }
@@ -239,7 +256,7 @@ Mission::Attempt Mission::plan_return(const MissionInput& in, const NearestSourc
     return Attempt{true, EventReason::kNoSurface};
   }
   if (!return_direct_) {
-    const SignRule rule = SignRule::toward(home, params_.mission.locality_radius_m);
+    const SignRule rule = rule_toward(home);
     ViewStep& first = horizon_.steps[0];
     first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
     out_.surface = first.status;
@@ -311,6 +328,7 @@ const MissionOutput& Mission::update(const MissionInput& in, const NearestSource
         }
       } else if (timed_out || give_up_now) {
         return_direct_ = false;
+        new_target();
         transition(MissionState::kReturn, timed_out ? EventReason::kHoldTimeout : EventReason::kNoSurfaceReturn,
                    in.t_ns);
         const Attempt a = plan_active(in, surface, all_points);

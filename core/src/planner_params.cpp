@@ -76,7 +76,7 @@ ParamsCheck check(const PlannerParams& p) {
   if (v.horizon < 1 || v.horizon > kMaxHorizon) {
     return ParamsCheck::kBadHorizon;
   }
-  if (!std::isfinite(v.camera_yaw_rad)) {
+  if (!std::isfinite(v.camera_yaw_rad) || !(v.face_span_m >= 0.0 && v.face_span_m <= v.d_view_m * 10.0)) {
     return ParamsCheck::kBadFov;
   }
   const FilterParams& f = p.filter;

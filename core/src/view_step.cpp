@@ -8,6 +8,9 @@ namespace saflip::core {
 namespace {
 
 const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();
+// Below this height gain per metre along nu_z (a surface steeper than 60 deg from the vertical),
+// the landmark's height is no longer a sweep direction on the face.
+constexpr double kMinClimbPerMetre = 0.5;
 
 int sign_of(double v) {
   return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0);
@@ -34,6 +37,33 @@ Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& nu_x, const Eigen::Vector
     return v / n;
   }
   return Eigen::Vector3d::UnitY();
+}
+
+// The horizontal direction the camera should face from x: toward the face, square to the chord
+// between the surface points nearest to x -+ span/2 along the face (left of the view); the
+// direction to the nearest point `to_nearest` itself when the span is 0, a probe finds nothing,
+// or the chord is degenerate or points away from the face.
+Eigen::Vector2d span_normal(const NearestSource& surface, const Eigen::Vector3d& x, const Eigen::Vector3d& to_nearest,
+                            double span_m) {
+  const Eigen::Vector2d direct(to_nearest.x(), to_nearest.y());
+  if (!(span_m > 0.0)) {
+    return direct;
+  }
+  const Eigen::Vector2d left = Eigen::Vector2d(-direct.y(), direct.x()).normalized() * (0.5 * span_m);
+  const Eigen::Vector3d offset(left.x(), left.y(), 0.0);
+  Eigen::Vector3d p_left;
+  Eigen::Vector3d p_right;
+  if (!nearest_point(surface, x + offset, p_left) || !nearest_point(surface, x - offset, p_right)) {
+    return direct;
+  }
+  const Eigen::Vector2d chord(p_left.x() - p_right.x(), p_left.y() - p_right.y());
+  // The chord runs right to left; the face lies to its right-hand side, away from the vehicle.
+  const Eigen::Vector2d normal(chord.y(), -chord.x());
+  const double len = normal.norm();
+  if (!(len > kDegenerateCross * span_m) || !(normal.dot(direct) > 0.0)) {
+    return direct;
+  }
+  return normal / len;
 }
 
 }  // namespace
@@ -93,10 +123,19 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
     return out;
   }
   const Eigen::Vector3d to_target = rule.target_map_m - x_map_m;
-  out.offset_h_m = frame.nu_y.dot(to_target);
-  out.offset_v_m = frame.nu_z.dot(to_target);
-  const double abs_h = std::abs(out.offset_h_m);
-  const double abs_v = std::abs(out.offset_v_m);
+  out.offset_h_m = (frame.has_face_left ? frame.face_left : frame.nu_y).dot(to_target);
+  // On a face leaning back (a 70 deg bench face) nu_z leans into the rock, so nu_z.(W - x) also
+  // counts part of the landmark's depth: a face receded 8 m moved the row 2.7 m up, and the bench
+  // crests, where nu_z jumps, made the switch bob up and down for minutes. Recession is horizontal,
+  // so the climb along nu_z that reaches the landmark's height is depth-free; it equals DESIGN
+  // 4.4's nu_z.(W - x) on a vertical face. Facing floor or ceiling, only the tangent plane is left.
+  out.offset_v_m = frame.nu_z.z() >= kMinClimbPerMetre ? to_target.z() / frame.nu_z.z() : frame.nu_z.dot(to_target);
+  const bool h_crossed =
+      rule.h_direction != 0 && sign_of(out.offset_h_m) == -rule.h_direction && std::abs(out.offset_h_m) <= d_hov_m;
+  const bool v_crossed =
+      rule.v_direction != 0 && sign_of(out.offset_v_m) == -rule.v_direction && std::abs(out.offset_v_m) <= d_vov_m;
+  const double abs_h = h_crossed ? 0.0 : std::abs(out.offset_h_m);
+  const double abs_v = v_crossed ? 0.0 : std::abs(out.offset_v_m);
   const double h_gate_m = rule.vertical_phase ? d_hov_m : d_hov_m / 2.0;
   if (abs_h > h_gate_m) {
     out.signs = Signs{sign_of(out.offset_h_m), 0};
@@ -105,8 +144,12 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
   } else {
     out.signs = Signs{0, 0};
   }
-  const double radius = rule.locality_radius_m > 0.0 ? rule.locality_radius_m : d_hov_m / 2.0;
-  out.reached = (abs_h <= radius && abs_v <= radius) || (out.signs.h == 0 && out.signs.v == 0);
+  // The default radius is half a step on each axis: half a horizontal step vertically as well
+  // would end a vertical switch up to one vertical step short of the landmark's row.
+  const bool by_default = !(rule.locality_radius_m > 0.0);
+  const double radius_h = by_default ? d_hov_m / 2.0 : rule.locality_radius_m;
+  const double radius_v = by_default ? d_vov_m / 2.0 : rule.locality_radius_m;
+  out.reached = (abs_h <= radius_h && abs_v <= radius_v) || (out.signs.h == 0 && out.signs.v == 0);
   const double depth_m = frame.nu_x.dot(to_target) - frame.d_m;
   if (rule.max_landmark_depth_m > 0.0 && depth_m > rule.max_landmark_depth_m) {
     out.signs = Signs{out.offset_h_m < 0.0 ? -1 : 1, 0};
@@ -127,6 +170,12 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     step.ref = start;
     return step;
   }
+  if (params.face_span_m > 0.0 && !step.frame.nu_y_kept) {
+    const Eigen::Vector2d n =
+        span_normal(surface, start.p_map_m, step.frame.p_nn_map_m - start.p_map_m, params.face_span_m);
+    step.frame.face_left = Eigen::Vector3d(-n.y(), n.x(), 0.0).normalized();
+    step.frame.has_face_left = true;
+  }
   const SurfaceFrame& f = step.frame;
   step.d_hov_m = horizontal_step_m(params, f.d_m);
   step.d_vov_m = vertical_step_m(params, f.d_m);
@@ -144,8 +193,13 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     step.p_nn_ref_map_m = p_ref;
     const Eigen::Vector3d v = p_ref - step.ref.p_map_m;
     const double n = v.norm();
+    step.d_ref_m = n;
+    if (params.distance_at_ref && n > kMinSurfaceDistance_m) {
+      step.ref.p_map_m = p_ref - v * (params.d_view_m / n);
+    }
     if (n > kMinSurfaceDistance_m && std::hypot(v.x(), v.y()) >= kDegenerateCross * n) {
-      step.ref.yaw_rad = wrap_pi(std::atan2(v.y(), v.x()) - params.camera_yaw_rad);
+      const Eigen::Vector2d toward = span_normal(surface, step.ref.p_map_m, v, params.face_span_m);
+      step.ref.yaw_rad = wrap_pi(std::atan2(toward.y(), toward.x()) - params.camera_yaw_rad);
       step.yaw_kept = false;
     }
   }

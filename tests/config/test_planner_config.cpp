@@ -36,13 +36,16 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
   EXPECT_DOUBLE_EQ(p.view.gamma_h, 0.8);
   EXPECT_DOUBLE_EQ(p.view.gamma_v, 0.8);
   EXPECT_EQ(p.view.horizon, 5U);
+  EXPECT_DOUBLE_EQ(p.view.face_span_m, 0.0);  // the paper's nearest-point yaw and offsets
+  EXPECT_FALSE(p.view.distance_at_ref);
   EXPECT_DOUBLE_EQ(p.safety.clearance_min_m, 5.0);
   EXPECT_EQ(p.filter.mode, core::FilterMode::kCone);
 }
 
 TEST(PlannerConfig, GivenEveryKey_WhenLoading_ThenEachValueArrivesInCoreUnits) {
   const std::string text = R"(version: 1
-planner: {d_view_m: 15, hfov_deg: 60, vfov_deg: 40, gamma_h: 0.7, gamma_v: 0.6, horizon: 20, camera_yaw_deg: -90}
+planner: {d_view_m: 15, hfov_deg: 60, vfov_deg: 40, gamma_h: 0.7, gamma_v: 0.6, horizon: 20, camera_yaw_deg: -90,
+          face_span_m: 12, distance_at_ref: true}
 filter: {mode: none, margin_deg: 2, range_min_m: 1, range_max_m: 80, ground_band_m: 8}
 mission: {locality_radius_m: 1.5, return_tolerance_m: 0.25, on_no_surface: return}
 safety: {clearance_min_m: 4, step_max_m: 12, lidar_max_age_s: 0.25, imu_max_age_s: 0.05, pose_max_age_s: 0.2, hold_timeout_s: 30}
@@ -57,6 +60,8 @@ geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
   EXPECT_DOUBLE_EQ(p.view.gamma_v, 0.6);
   EXPECT_EQ(p.view.horizon, 20U);
   EXPECT_NEAR(p.view.camera_yaw_rad, -90 * kDeg, 1e-12);
+  EXPECT_DOUBLE_EQ(p.view.face_span_m, 12.0);
+  EXPECT_TRUE(p.view.distance_at_ref);
   EXPECT_EQ(p.filter.mode, core::FilterMode::kNone);
   EXPECT_NEAR(p.filter.margin_rad, 2 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.filter.range_min_m, 1.0);
@@ -106,6 +111,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"wrong type",
                 "version: 1\nplanner: {gamma_h: high}\n",
                 {"'planner.gamma_h'", "a number in (0, 1)", "'high'"}},
+        BadCase{"yes for a boolean",
+                "version: 1\nplanner: {distance_at_ref: yes}\n",
+                {"'planner.distance_at_ref'", "true or false", "'yes'"}},
+        BadCase{
+            "negative face span", "version: 1\nplanner: {face_span_m: -1}\n", {"'planner.face_span_m'", "[0, 1000]"}},
         BadCase{"list for a number", "version: 1\nplanner: {d_view_m: [1, 2]}\n", {"'planner.d_view_m'", "a list"}},
         BadCase{"gamma = 1", "version: 1\nplanner: {gamma_v: 1.0}\n", {"'planner.gamma_v'", "(0, 1)", "got 1.0"}},
         BadCase{"gamma = 0", "version: 1\nplanner: {gamma_h: 0}\n", {"'planner.gamma_h'", "(0, 1)"}},

@@ -4,6 +4,7 @@ saflip_add_library(NAME saflip_planner_test_scene SOURCES scene.cpp DEPENDS safl
 
 saflip_add_test(NAME test_planner_view_step SOURCES test_view_step.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_sign_hysteresis SOURCES test_sign_hysteresis.cpp LIBS saflip_core)
+saflip_add_test(NAME test_planner_rough_face SOURCES test_rough_face.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_horizon SOURCES test_horizon.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_surface_filter SOURCES test_surface_filter.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_safety SOURCES test_safety.cpp LIBS saflip_planner_test_scene)

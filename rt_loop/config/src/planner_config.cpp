@@ -20,7 +20,8 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
     return true;
   }
   if (!r.map_keys(n, "planner",
-                  {"d_view_m", "hfov_deg", "vfov_deg", "gamma_h", "gamma_v", "horizon", "camera_yaw_deg"})) {
+                  {"d_view_m", "hfov_deg", "vfov_deg", "gamma_h", "gamma_v", "horizon", "camera_yaw_deg", "face_span_m",
+                   "distance_at_ref"})) {
     return false;
   }
   double hfov_deg = core::rad_to_deg(v.hfov_rad);
@@ -33,7 +34,9 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
                   r.number(n, "gamma_h", "planner", Range{0.0, 1.0, true, true}, v.gamma_h) &&
                   r.number(n, "gamma_v", "planner", Range{0.0, 1.0, true, true}, v.gamma_v) &&
                   r.integer(n, "horizon", "planner", 1, core::kMaxHorizon, horizon) &&
-                  r.number(n, "camera_yaw_deg", "planner", Range{-180.0, 180.0}, cam_deg);
+                  r.number(n, "camera_yaw_deg", "planner", Range{-180.0, 180.0}, cam_deg) &&
+                  r.number(n, "face_span_m", "planner", Range{0.0, 1e3}, v.face_span_m) &&
+                  r.boolean(n, "distance_at_ref", "planner", v.distance_at_ref);
   v.hfov_rad = core::deg_to_rad(hfov_deg);
   v.vfov_rad = core::deg_to_rad(vfov_deg);
   v.camera_yaw_rad = core::deg_to_rad(cam_deg);

@@ -142,6 +142,18 @@ bool Reader::integer(const YAML::Node& map, const char* key, const std::string& 
   return true;
 }
 
+bool Reader::boolean(const YAML::Node& map, const char* key, const std::string& path, bool& out) {
+  const YAML::Node n = map[key];
+  if (!n) {
+    return true;
+  }
+  if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) {
+    out = n.Scalar() == "true";
+    return true;
+  }
+  return fail(n, join(path, key), "expected true or false, got " + describe(n));
+}
+
 bool Reader::choice(const YAML::Node& map, const char* key, const std::string& path,
                     std::initializer_list<const char*> options, std::string& out) {
   const YAML::Node n = map[key];

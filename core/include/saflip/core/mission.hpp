@@ -118,6 +118,8 @@ class Mission {
   void enter_hold(const MissionInput& in, EventReason reason);
   void transition(MissionState to, EventReason reason, std::int64_t t_ns);
   void note_sweep(const Signs& s, std::int64_t t_ns);
+  [[nodiscard]] SignRule rule_toward(const Eigen::Vector3d& target_map_m) const;
+  void new_target() { directions_ = Signs{0, 0}; }
   void emit(EventReason reason, std::int64_t t_ns);
 
   MissionRoute route_{};
@@ -132,6 +134,7 @@ class Mission {
   std::uint32_t landmark_ = 0;
   bool return_direct_ = false;
   Sweep sweep_ = Sweep::kNone;
+  Signs directions_{};  // of the last steps taken toward the current target (SignRule::h_direction)
   Horizon horizon_{};
   MissionOutput out_{};
   EventBuffer events_{};

@@ -33,6 +33,17 @@ struct ViewParams {
   double gamma_v = 0.8;                // vertical overlap, in (0, 1)
   std::uint32_t horizon = 5;           // N, 1..kMaxHorizon
   double camera_yaw_rad = 0.0;         // psi_cam: camera yaw in base_link (calibration)
+  // Width of face whose direction the view yaw and the landmark offsets use (0: the nearest point
+  // alone, DESIGN 4.1 step 5 and 4.4 as in the paper). On rough rock the nearest point's
+  // direction swings with every bump (+-20 deg on the simulated pit's 0.3 m roughness): the camera
+  // swung with it, and a landmark 18 m off the face jumped by metres along it from one step to the
+  // next. About half the image footprint squares both to the face the image will hold.
+  double face_span_m = 0.0;
+  // Move x_ref along nu'_x to d_view from its own nearest point (false: d_insp corrects the
+  // distance only at x, DESIGN 4.1 step 4 as in the paper, so x_ref keeps whatever the face does
+  // over the step). Where the face steps - a vertical switch past a bench crest onto the face set
+  // back behind the berm - the paper's reference missed d_view by 2 m; the next step corrected it.
+  bool distance_at_ref = false;
 };
 
 enum class FilterMode : std::uint8_t {
@@ -60,7 +71,7 @@ enum class NoSurfaceAction : std::uint8_t {
 };
 
 struct MissionParams {
-  double locality_radius_m = 0.0;   // landmark reached within this; 0 = half a horizontal step
+  double locality_radius_m = 0.0;   // landmark reached within this; 0 = half a step (d_hov/2, d_vov/2)
   double return_tolerance_m = 0.5;  // RETURN is done within this of the start position
   NoSurfaceAction on_no_surface = NoSurfaceAction::kHoldThenResume;
 };

@@ -53,6 +53,10 @@ struct SurfaceFrame {
   Eigen::Vector3d nu_y = Eigen::Vector3d::UnitY();
   Eigen::Vector3d nu_z = Eigen::Vector3d::UnitZ();
   bool nu_y_kept = false;  // degenerate up x nu_x: nu_y is the fallback
+  // With a face span (ViewParams::face_span_m): the horizontal direction of the face over that
+  // span, left of the view, which the landmark offsets then use instead of nu_y.
+  bool has_face_left = false;
+  Eigen::Vector3d face_left = Eigen::Vector3d::UnitY();
 };
 
 /// Steps 1-2 at x. `fallback_nu_y` is used when up x nu_x is degenerate (it is projected to be
@@ -66,7 +70,7 @@ struct SignRule {
   Kind kind = Kind::kFixed;
   Signs fixed{};
   Eigen::Vector3d target_map_m = Eigen::Vector3d::Zero();  // landmark W_j (kTowardTarget)
-  double locality_radius_m = 0.0;                          // 0 = half a horizontal step
+  double locality_radius_m = 0.0;                          // 0 = half a step on each axis
   // In a vertical overlap switch the horizontal sweep resumes only beyond a whole horizontal step,
   // not half: on a rough face the nearest point (and so nu_y) jitters, and a landmark lying metres
   // off the face swings across the half-step gate, which flipped the mission between sweeping and
@@ -77,22 +81,47 @@ struct SignRule {
   // vanish at the corner line - so it is never "reached" there and the sweep carries on toward
   // it (and round the corner). 0 = off. Recession stays far below it: the mission uses d_view.
   double max_landmark_depth_m = 0.0;
+  // The signs of the last horizontal and vertical steps taken toward this target (0 = none yet).
+  // An offset that has changed sign against them, by no more than one step, was crossed: that
+  // axis is done. Without it a landmark near the middle of a step (or one the face's jitter moves
+  // across a gate) has the vehicle step back and forth over it - the simulated pit did so for a
+  // minute and a half at the end of a row, on the curved face and at the bench crests.
+  int h_direction = 0;
+  int v_direction = 0;
 
-  static SignRule fixed_signs(int s_h, int s_v) { return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0}; }
+  static SignRule fixed_signs(int s_h, int s_v) {
+    return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0};
+  }
   static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
-    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0};
+    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0, 0, 0};
+  }
+  /// This rule after a step with signs `taken`: the directions and the phase it leaves behind.
+  [[nodiscard]] SignRule after(const Signs& taken) const {
+    SignRule next = *this;
+    if (taken.h != 0) {
+      next.h_direction = taken.h;
+      next.vertical_phase = false;
+    } else if (taken.v != 0) {
+      next.v_direction = taken.v;
+      next.vertical_phase = true;
+    }
+    return next;
   }
 };
 
 /// The landmark rule of DESIGN 4.4, from x with the frame (nu_y, nu_z) and step sizes:
-/// offsets h = nu_y.(W - x), v = nu_z.(W - x) (the depth along nu_x is ignored: the landmark came
-/// from an old model);
+/// offsets h = nu_y.(W - x) (face_left.(W - x) when the frame has one) and v = the distance along nu_z that brings x to
+/// W's height, (W - x).z / nu_z.z - on a vertical face exactly nu_z.(W - x); on a face leaning back it keeps the
+/// landmark's depth out, which nu_z.(W - x) would not (nu_z leans into the rock). Facing a floor or ceiling (nu_z.z <
+/// 0.5) v = nu_z.(W - x). The depth along nu_x is ignored: the landmark came from an old model;
 ///   |h| > d_hov/2            -> s_h = sign(h), s_v = 0   (horizontal sweep)
 ///   else |v| > d_vov/2       -> s_h = 0, s_v = sign(v)   (vertical overlap switch)
 ///   else                     -> s_h = s_v = 0
-/// `reached` when |h| and |v| are both within the locality radius, or when no whole step can bring
-/// the vehicle closer (both signs zero) - otherwise a locality radius below half a step would hold
-/// the vehicle in front of its landmark for ever.
+/// where an offset counts as 0 once crossed: its sign is against the rule's direction for that axis
+/// and it is within one step (d_hov, d_vov) - the vehicle has passed the landmark on that axis.
+/// `reached` when |h| and |v| are both within the locality radius (default d_hov/2, d_vov/2), or when no whole step can
+/// bring the vehicle closer (both signs zero) - otherwise a locality radius below half a step would hold the vehicle in
+/// front of its landmark for ever.
 struct SignDecision {
   Signs signs{};
   bool reached = false;
@@ -113,7 +142,8 @@ struct ViewStep {
   SignDecision decision{};
   ViewPose ref{};
   Eigen::Vector3d p_nn_ref_map_m = Eigen::Vector3d::Zero();  // nearest point to x_ref (yaw)
-  bool yaw_kept = false;                                     // nu'_x was vertical: ref yaw = start yaw
+  double d_ref_m = 0.0;   // |p_nn_ref - x_ref| before ViewParams::distance_at_ref moved x_ref
+  bool yaw_kept = false;  // nu'_x was vertical: ref yaw = start yaw
 };
 
 /// Step overlap lengths at distance d (step 3).

@@ -42,6 +42,8 @@ class Reader {
   bool number(const YAML::Node& map, const char* key, const std::string& path, const Range& r, double& out);
   bool integer(const YAML::Node& map, const char* key, const std::string& path, std::int64_t lo, std::int64_t hi,
                std::int64_t& out);
+  /// Only `true` or `false`: YAML 1.1's yes/no/on/off are refused, so a typo is never a setting.
+  bool boolean(const YAML::Node& map, const char* key, const std::string& path, bool& out);
   bool choice(const YAML::Node& map, const char* key, const std::string& path,
               std::initializer_list<const char*> options, std::string& out);
   /// A sequence of `dims`-number sequences, between min_count and max_count entries.
