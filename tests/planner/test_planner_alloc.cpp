@@ -12,13 +12,19 @@ namespace {
 using core::MissionState;
 using Eigen::Vector3d;
 
-TEST(PlannerAlloc, GivenInitialisedPlanner_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
+// `rough_rock`: the face span and the view pose held at d_view (the demo mission's settings),
+// which add nearest-point queries to every step.
+void expect_cycles_allocation_free(bool rough_rock) {
   const test::SyntheticScanConfig cfg = test::layout_for_points(28'800);
   const std::vector<Eigen::Vector3f> scan_pts = test::make_lidar_scan(cfg);  // wall at x = 7 m
   core::PlannerParams params;
   params.view.d_view_m = 4.0;  // the synthetic wall is 7 m away
   params.safety.clearance_min_m = 1.5;
   params.view.horizon = 20;
+  if (rough_rock) {
+    params.view.face_span_m = 3.0;
+    params.view.distance_at_ref = true;
+  }
   core::MissionRoute route;
   route.add(Vector3d(7, 3, 0));
   route.add(Vector3d(7, -3, 0));
@@ -52,6 +58,14 @@ TEST(PlannerAlloc, GivenInitialisedPlanner_WhenCyclingThroughTransitHoldAndResum
   EXPECT_GT(planner->scan().kept_points(), 0U);
   EXPECT_LT(planner->scan().kept_points(), planner->scan().finite_points());
   EXPECT_EQ(planner->mission().horizon().size, 20U);
+}
+
+TEST(PlannerAlloc, GivenInitialisedPlanner_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
+  expect_cycles_allocation_free(false);
+}
+
+TEST(PlannerAlloc, GivenFaceSpanAndDistanceAtRef_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
+  expect_cycles_allocation_free(true);
 }
 
 }  // namespace
