@@ -1,6 +1,7 @@
 // report.html: four SVG plots, the metrics table and the event list in one file.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 
@@ -33,9 +34,24 @@ struct Range {
   }
 };
 
+// What an engineer hovering over a footprint needs to find a weak image: where it was taken and
+// how it scored against its neighbours.
 std::string capture_title(std::size_t i, const ReportCapture& c) {
-  return "capture " + std::to_string(i) + " at t = " + num(c.t_s) + " s, viewing-distance error " +
-         (c.viewing_distance_error_m ? num(*c.viewing_distance_error_m, 3) + " m" : std::string("n/a"));
+  auto opt = [](const std::optional<double>& v, const char* unit) {
+    return v ? num(*v, 3) + unit : std::string("n/a");
+  };
+  auto metres = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+    return std::string(buf);
+  };
+  const Eigen::Vector3d& p = c.pose.p_map_m;
+  std::string out = "capture " + std::to_string(i) + " at t = " + num(c.t_s) + " s, (" + metres(p.x()) + ", " +
+                    metres(p.y()) + ", " + metres(p.z()) + ") m, true viewing distance " + opt(c.d_true_m, " m") +
+                    " (error " + opt(c.viewing_distance_error_m, " m") + ")";
+  out += c.sweep >= 0 ? ", sweep " + std::to_string(c.sweep) : std::string(", outside a sweep");
+  out += ", forward overlap " + opt(c.forward_overlap, "") + ", side overlap " + opt(c.side_overlap, "");
+  return out;
 }
 
 void error_legend(svg::Plot& plot, double x, double y) {
@@ -247,10 +263,13 @@ void add_scored_captures(ReportData& data, const World& world, const ScoringPara
     ReportCapture rc;
     rc.t_s = static_cast<double>(captures[i].t_ns - t0_ns) * 1e-9;
     rc.pose = captures[i].pose;
+    rc.sweep = captures[i].sweep;
     if (i < score.per_capture.size()) {
       const auto& cs = score.per_capture[i];
       rc.d_true_m = cs.d_true_m;
       if (cs.d_true_m) rc.viewing_distance_error_m = std::abs(*cs.d_true_m - params.d_view_m);
+      rc.forward_overlap = cs.forward_overlap;
+      rc.side_overlap = cs.side_overlap;
       if (cs.forward_overlap) data.forward_overlaps.push_back(*cs.forward_overlap);
       if (cs.side_overlap) data.side_overlaps.push_back(*cs.side_overlap);
     }

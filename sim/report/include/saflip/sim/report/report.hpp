@@ -43,6 +43,9 @@ struct ReportCapture {
   core::ViewPose pose;
   std::optional<double> d_true_m;                   // true viewing distance (nullopt: no surface in view)
   std::optional<double> viewing_distance_error_m;   // |d_true - d_view|
+  int sweep = -1;                                   // -1: transit or vertical switch
+  std::optional<double> forward_overlap;            // with the next capture of its sweep
+  std::optional<double> side_overlap;               // best match in the next sweep
   std::vector<Eigen::Vector2d> footprint_unrolled;  // (s, z) polygon; empty when it missed the face
 };
 
