@@ -1,6 +1,7 @@
 // World queries: batched casts equal single casts, nearest points equal brute force, occlusion,
 // and the batch path proven allocation-free.
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <vector>
 
