@@ -1,7 +1,8 @@
 # The demo mission `saflip sim run` flies with no argument: a hard-rock open-pit wall (three 12 m
 # benches, 70 deg faces, 8 m berms, 0.3 m roughness), whose face has receded by up to 8 m since
-# the model the landmarks were drawn on. Two rows of landmarks along the first two benches, so
-# the mission sweeps one row, makes a vertical overlap switch, and sweeps back along the second.
+# the model the landmarks were drawn on. Two rows of landmarks, one per bench face (the first and
+# the second bench), so the mission sweeps one row, makes a vertical overlap switch past the berm,
+# and sweeps back along the second.
 version: 1
 name: demo_pit
 
@@ -20,25 +21,32 @@ vehicle:
   gust_std_mps: 0.5
   seed: 3
 
-planner: {d_view_m: 20, hfov_deg: 69.4, vfov_deg: 45, gamma_h: 0.8, gamma_v: 0.8, horizon: 5}
-filter: {margin_deg: 0}   # the surface of interest is what the camera sees
+# The paper's parameters; on rough blasted rock the view yaw and the landmark offsets follow the
+# face over 20 m (about the image width) rather than the nearest bump, and each view pose holds
+# d_view from its own nearest point.
+planner: {d_view_m: 20, hfov_deg: 69.4, vfov_deg: 45, gamma_h: 0.8, gamma_v: 0.8, horizon: 5,
+          face_span_m: 20, distance_at_ref: true}
+# The surface of interest is what the camera sees, less what lies more than 8 m below the vehicle:
+# from the second row, the berm and the crest of the bench below are not the face being imaged.
+filter: {margin_deg: 0, ground_band_m: 8}
 safety: {clearance_min_m: 5, step_max_m: 15}
 geofence:
   polygon: [[-90, -70], [90, -70], [90, 40], [-90, 40]]
   z_min_m: 2
   z_max_m: 50
 
-# Landmarks on the old model's faces: row 1 on the first bench face, row 2 on the second.
+# Landmarks on the old model's faces: row 1 on the first bench face, row 2 high on the second, so
+# that its images reach the second bench's crest.
 waypoints:
   - [-36, 3, 8]
   - [36, 3, 8]
-  - [36, 15, 20]
-  - [-36, 15, 20]
+  - [36, 15, 22]
+  - [-36, 15, 22]
 
 roi:
   polygon: [[-36, -10], [36, -10], [36, 45], [-36, 45]]   # the stretch between the landmarks
   z_min_m: 1
-  z_max_m: 27
+  z_max_m: 24   # the two bench faces the rows are drawn on, toe to crest
   kinds: [face]
 
 sim: {max_duration_s: 1200}

@@ -58,25 +58,21 @@ TEST(SimScenarios, GivenExternalBuildingCorner_WhenFlown_ThenInspectionBarMet) {
   expect_inspection_bar(m, fly(m));
 }
 
-// The demo meets the mission and viewing-distance bars; its forward-overlap p5 and coverage do
-// not yet (about 0.6 and 0.83 against 0.65 and 0.9, see the closing note), so they are
-// not asserted here rather than asserted loosely.
-TEST(SimScenarios, GivenRecededPitWallDemo_WhenFlown_ThenMissionAndViewingDistanceBarsMetAndVerticalSwitchMade) {
+// The receded, curved, rough pit wall: the whole bar, and the one vertical overlap switch the
+// two rows need made once - a switch that bobbed up and down at the row end (the frame jumps at
+// the bench crests) or a sweep that stepped back and forth over a landmark would show as more.
+TEST(SimScenarios, GivenRecededPitWallDemo_WhenFlown_ThenInspectionBarMetWithOneVerticalSwitch) {
   const auto m = load("demo_pit.yaml");
   const auto r = fly(m);
-  const saflip::sim::MissionMetrics& x = r.metrics;
-  EXPECT_EQ(r.final_state, MissionState::kDone);
-  EXPECT_EQ(x.landmarks_reached, x.landmarks_total);
-  EXPECT_TRUE(x.returned_home);
-  EXPECT_LE(x.viewing_distance_error_m.mean, 0.5);
-  EXPECT_LE(x.viewing_distance_error_m.p95, 1.5);
-  EXPECT_NEAR(x.forward_overlap.median, m.mission.params.view.gamma_h, 0.05);
-  EXPECT_GE(x.min_clearance_m, m.mission.params.safety.clearance_min_m);
-  bool vertical = false;
+  expect_inspection_bar(m, r);
+  int vertical = 0;
+  int horizontal = 0;
   for (const auto& e : r.events) {
-    vertical = vertical || (e.reason == EventReason::kVerticalSwitch && e.state == MissionState::kInspect);
+    vertical += e.reason == EventReason::kVerticalSwitch && e.state == MissionState::kInspect ? 1 : 0;
+    horizontal += e.reason == EventReason::kHorizontalSweep && e.state == MissionState::kInspect ? 1 : 0;
   }
-  EXPECT_TRUE(vertical);
+  EXPECT_EQ(vertical, 1);
+  EXPECT_EQ(horizontal, 1);
 }
 
 TEST(SimScenarios, GivenWallWithGap_WhenFlown_ThenHoldOnNoSurfaceThenReturnAsConfigured) {
