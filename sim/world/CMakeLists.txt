@@ -12,5 +12,6 @@ saflip_add_library(NAME saflip_sim_world
     src/mesh_io.cpp
     src/closest_point.cpp
     src/world.cpp
+    src/cast_pool.cpp
   DEPENDS Eigen3::Eigen
   PRIVATE_DEPENDS saflip_sim_common embree assimp::assimp Threads::Threads)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "saflip/sim/common/random.hpp"
+#include "saflip/sim/world/cast_pool.hpp"
 #include "saflip/sim/world/scenes.hpp"
 #include "saflip/sim/world/world.hpp"
 #include "saflip/test/alloc_guard.hpp"
@@ -71,6 +72,38 @@ TEST(WorldQueries, GivenABatchSplitOverThreadsThenTheHitsEqualTheSingleThreadedB
   }
   std::vector<RayHit> short_hits(rays.size() - 1);
   EXPECT_FALSE(w->cast_batch_parallel(rays, short_hits, 2));
+}
+
+TEST(CastPool, GivenBatchesLargeAndSmallWhenCastOnThePoolThenTheHitsEqualTheSingleThreadedBatch) {
+  const auto w = pit_world();
+  saflip::sim::CastPool pool(*w, 3);
+  EXPECT_EQ(pool.threads(), 3U);
+  for (const std::uint32_t n : {5'779U, 100U, 10'007U}) {  // split, on the caller alone, split again
+    const auto rays = scan_rays(n, 1);
+    std::vector<RayHit> one(rays.size()), pooled(rays.size());
+    ASSERT_TRUE(w->cast_batch(rays, one));
+    ASSERT_TRUE(pool.cast(rays, pooled));
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      ASSERT_EQ(one[i].distance, pooled[i].distance) << n << " " << i;
+      ASSERT_EQ(one[i].triangle, pooled[i].triangle) << n << " " << i;
+    }
+  }
+  const auto rays = scan_rays(2048, 1);
+  std::vector<RayHit> short_hits(rays.size() - 1);
+  EXPECT_FALSE(pool.cast(rays, short_hits));
+}
+
+TEST(CastPool, GivenAStartedPoolWhenCastingThenTheCallerAllocatesNothing) {
+  const auto w = pit_world();
+  saflip::sim::CastPool pool(*w, 2);
+  const auto rays = scan_rays(4096, 1);
+  std::vector<RayHit> hits(rays.size());
+  ASSERT_TRUE(pool.cast(rays, hits));  // warm-up: first touch of Embree's per-thread state
+  saflip::test::AllocGuard guard;
+  const bool ok = pool.cast(rays, hits);
+  const saflip::test::AllocStats stats = guard.stop();
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(stats.allocations, 0U);
 }
 
 TEST(WorldQueries, GivenMismatchedSpansWhenCastInABatchThenItIsRefused) {
