@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "saflip/can_imu/dronecan_imu_source.hpp"
 #include "saflip/lidar_source/packet_lidar_source.hpp"
@@ -60,6 +62,65 @@ TEST(SimDevices, GivenVelodyneFacingAWall_WhenPacketsDecoded_ThenRangesMatchTheW
   }
   EXPECT_GT(valid, 2000U);
   EXPECT_GT(on_wall, 1000U);
+}
+
+// Every packet, as bytes with its time, that `fly` makes the LiDAR send.
+std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>> packets_of(
+    const saflip::sim::World& world, unsigned threads,
+    void (*fly)(saflip::sim::SimVelodyne& lidar, saflip::sim::MemoryDatagramLink& link,
+                std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>>& out)) {
+  saflip::sim::MemoryDatagramLink link(4096, 1206, 64);
+  saflip::sim::SimLidarConfig cfg;
+  cfg.cast_threads = threads;
+  saflip::sim::SimVelodyne lidar(world, cfg, link, 0);
+  std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>> out;
+  fly(lidar, link, out);
+  return out;
+}
+
+void drain(saflip::sim::MemoryDatagramLink& link,
+           std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>>& out) {
+  for (int n = link.receive(); n > 0; n = link.receive()) {
+    for (int i = 0; i < n; ++i) {
+      const saflip::hal::Datagram d = link.datagram(static_cast<std::size_t>(i));
+      out.emplace_back(d.t_ns, std::vector<std::uint8_t>(d.payload.begin(), d.payload.end()));
+    }
+  }
+}
+
+// A climbing, turning vehicle sampled every 5 ms over 0.3 s.
+ViewPose turning(std::int64_t t_ns) {
+  const double t = static_cast<double>(t_ns) * 1e-9;
+  return ViewPose{{4.0 * t, -20.0 + 0.5 * t, 10.0 + t}, 1.5707963267948966 + 0.6 * t};
+}
+
+TEST(SimDevices, GivenAWholeTrackAtOnce_WhenCastOnThePool_ThenTheSamePacketsAsStepByStep) {
+  const auto world = plane_wall();
+  const auto by_step = packets_of(*world, 1, [](auto& lidar, auto& link, auto& out) {
+    for (std::int64_t t = 0; t < 300'000'000; t += 5'000'000) {
+      lidar.advance(t, t + 5'000'000, turning(t), turning(t + 5'000'000));
+      drain(link, out);
+    }
+  });
+  const auto by_track = packets_of(*world, 2, [](auto& lidar, auto& link, auto& out) {
+    std::vector<saflip::sim::TimedViewPose> track;
+    for (std::int64_t t = 0; t <= 300'000'000; t += 5'000'000) {
+      track.push_back({t, turning(t)});
+      if (t % 20'000'000 == 0 && t > 0) {  // one batch per 50 Hz cycle, as the simulator does
+        lidar.advance(track);
+        drain(link, out);
+        track.erase(track.begin(), track.end() - 1);
+      }
+    }
+    lidar.advance(track);
+    drain(link, out);
+  });
+  ASSERT_EQ(by_step.size(), 227U);  // one every 1.327 ms (754/s) from t = 0 to 0.3 s
+  ASSERT_EQ(by_track.size(), by_step.size());
+  for (std::size_t i = 0; i < by_step.size(); ++i) {
+    ASSERT_EQ(by_track[i].first, by_step[i].first) << i;
+    ASSERT_EQ(by_track[i].second, by_step[i].second) << i;  // byte for byte
+  }
 }
 
 TEST(SimDevices, GivenFullDatagramLink_WhenSent_ThenDroppedAndCounted) {

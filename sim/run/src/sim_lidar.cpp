@@ -1,5 +1,6 @@
 #include "saflip/sim/run/sim_lidar.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,71 +13,108 @@ core::ViewPose lerp(const core::ViewPose& a, const core::ViewPose& b, double s) 
   return {a.p_map_m + s * (b.p_map_m - a.p_map_m), a.yaw_rad + s * core::wrap_pi(b.yaw_rad - a.yaw_rad)};
 }
 
+constexpr double kRadPerCdeg = std::numbers::pi / 18000.0;
+
 }  // namespace
 
 SimVelodyne::SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDatagramLink& link, std::int64_t t0_ns)
-    : world_(world),
+    : pool_(world, cfg.cast_threads),
       cfg_(cfg),
       link_(link),
       rng_(cfg.seed),
       next_packet_ns_(t0_ns),
       period_ns_(v::packet_period_us(cfg.encoder.mode) * 1000.0),
       azimuth_step_cdeg_(v::azimuth_step_per_packet_cdeg(cfg.encoder)) {
+  cfg_.max_batch_packets = std::max<std::uint32_t>(1, cfg.max_batch_packets);
   const v::ModelInfo& info = v::model_info(cfg.encoder.model);
   const auto& laser_of_ring = v::laser_of_ring(cfg.encoder.model);
-  for (std::size_t r = 0; r < v::kLasers; ++r) {
-    const double w = info.vertical_deg[laser_of_ring[r]] * std::numbers::pi / 180.0;
-    cos_w_[r] = static_cast<float>(std::cos(w));
-    sin_w_[r] = static_cast<float>(std::sin(w));
-  }
-  intensity_.fill(60);
-}
-
-void SimVelodyne::advance(std::int64_t t_from_ns, std::int64_t t_to_ns, const core::ViewPose& from,
-                          const core::ViewPose& to) {
-  const double span_ns = static_cast<double>(t_to_ns - t_from_ns);
-  while (next_packet_ns_ <= t_to_ns) {
-    const double s = span_ns > 0.0 ? static_cast<double>(next_packet_ns_ - t_from_ns) / span_ns : 1.0;
-    const core::ViewPose p = lerp(from, to, std::clamp(s, 0.0, 1.0));
-    emit_packet(next_packet_ns_, p.to_pose().transform() * cfg_.T_base_sensor);
-    next_packet_ns_ += static_cast<std::int64_t>(period_ns_);
-  }
-}
-
-void SimVelodyne::emit_packet(std::int64_t t_ns, const core::Transform& T_map_sensor) {
-  const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
-  const Eigen::Vector3f origin = T_map_sensor.translation().cast<float>();
   // Each laser fires at its own time (block, sequence, laser offsets): its beam points where the
   // head has turned by then, which is the azimuth the decoder interpolates for that point.
   const double cdeg_per_ns = azimuth_step_cdeg_ / period_ns_;
-  const auto& laser_of_ring = v::laser_of_ring(cfg_.encoder.model);
   for (std::size_t c = 0; c < kColumns; ++c) {
     const auto block = static_cast<std::uint32_t>(c / 2);
     const auto seq = static_cast<std::uint32_t>(c % 2);
     for (std::size_t r = 0; r < v::kLasers; ++r) {
-      const double t_fire_ns = static_cast<double>(v::firing_offset_ns(block, seq, laser_of_ring[r]));
-      const double az = (azimuth_cdeg_ + cdeg_per_ns * t_fire_ns) * std::numbers::pi / 18000.0;
-      const auto ca = static_cast<float>(std::cos(az));
-      const auto sa = static_cast<float>(std::sin(az));
+      const double w = info.vertical_deg[laser_of_ring[r]] * std::numbers::pi / 180.0;
+      const double az =
+          cdeg_per_ns * static_cast<double>(v::firing_offset_ns(block, seq, laser_of_ring[r])) * kRadPerCdeg;
       // REP-103 sensor frame, azimuth clockwise seen from above (DESIGN 5).
-      const Eigen::Vector3f d_sensor(cos_w_[r] * ca, -cos_w_[r] * sa, sin_w_[r]);
-      Ray& ray = rays_[c * v::kLasers + r];
-      ray.origin_m = origin;
-      ray.direction = R * d_sensor;
-      ray.t_min = 0.3F;
-      ray.t_max = static_cast<float>(cfg_.max_range_m);
+      beam_sensor_[c * v::kLasers + r] =
+          Eigen::Vector3d(std::cos(w) * std::cos(az), -std::cos(w) * std::sin(az), std::sin(w)).cast<float>();
     }
   }
-  world_.cast_batch(rays_, hits_);
-  for (std::size_t i = 0; i < kRays; ++i) {
-    ranges_m_[i] = hits_[i].hit() ? hits_[i].distance + static_cast<float>(cfg_.range_noise_m * rng_.normal()) : 0.0F;
+  intensity_.fill(60);
+  pending_.reserve(cfg_.max_batch_packets);
+  rays_.resize(static_cast<std::size_t>(cfg_.max_batch_packets) * kRays);
+  hits_.resize(rays_.size());
+}
+
+void SimVelodyne::advance(std::int64_t t_from_ns, std::int64_t t_to_ns, const core::ViewPose& from,
+                          const core::ViewPose& to) {
+  const std::array<TimedViewPose, 2> track{TimedViewPose{t_from_ns, from}, TimedViewPose{t_to_ns, to}};
+  advance(track);
+}
+
+void SimVelodyne::advance(std::span<const TimedViewPose> track) {
+  if (track.empty()) {
+    return;
   }
-  const auto ts_us = static_cast<std::uint32_t>(std::fmod(timestamp_us_, 3'600'000'000.0));
-  v::encode_ranges(cfg_.encoder, ts_us, azimuth_cdeg_, ranges_m_, intensity_, {}, {}, packet_);
-  link_.send(packet_, t_ns);
-  ++packets_;
+  std::size_t seg = 0;  // next_packet_ns_ lies in (track[seg].t, track[seg + 1].t]
+  while (next_packet_ns_ <= track.back().t_ns) {
+    while (seg + 2 < track.size() && next_packet_ns_ > track[seg + 1].t_ns) {
+      ++seg;
+    }
+    const TimedViewPose& a = track[seg];
+    const TimedViewPose& b = track[std::min(seg + 1, track.size() - 1)];
+    const double span_ns = static_cast<double>(b.t_ns - a.t_ns);
+    const double s = span_ns > 0.0 ? static_cast<double>(next_packet_ns_ - a.t_ns) / span_ns : 1.0;
+    const core::ViewPose p = lerp(a.pose, b.pose, std::clamp(s, 0.0, 1.0));
+    queue_packet(next_packet_ns_, p.to_pose().transform() * cfg_.T_base_sensor);
+    next_packet_ns_ += static_cast<std::int64_t>(period_ns_);
+    if (pending_.size() == cfg_.max_batch_packets) {
+      flush();
+    }
+  }
+  flush();
+}
+
+void SimVelodyne::queue_packet(std::int64_t t_ns, const core::Transform& T_map_sensor) {
+  // The head's azimuth at the packet's first firing turns every beam about the sensor's z axis
+  // (clockwise, hence -azimuth), then the sensor's pose takes it to map.
+  const double az0 = azimuth_cdeg_ * kRadPerCdeg;
+  const Eigen::Matrix3f R =
+      (T_map_sensor.linear() * Eigen::AngleAxisd(-az0, Eigen::Vector3d::UnitZ()).matrix()).cast<float>();
+  const Eigen::Vector3f origin = T_map_sensor.translation().cast<float>();
+  Ray* out = rays_.data() + pending_.size() * kRays;
+  for (std::size_t i = 0; i < kRays; ++i) {
+    out[i].origin_m = origin;
+    out[i].direction = R * beam_sensor_[i];
+    out[i].t_min = 0.3F;
+    out[i].t_max = static_cast<float>(cfg_.max_range_m);
+  }
+  pending_.push_back(PendingPacket{t_ns, azimuth_cdeg_, timestamp_us_});
   azimuth_cdeg_ = std::fmod(azimuth_cdeg_ + azimuth_step_cdeg_, 36000.0);
   timestamp_us_ += period_ns_ / 1000.0;
+}
+
+void SimVelodyne::flush() {
+  if (pending_.empty()) {
+    return;
+  }
+  const std::size_t n = pending_.size() * kRays;
+  pool_.cast(std::span<const Ray>(rays_.data(), n), std::span<RayHit>(hits_.data(), n));
+  for (std::size_t k = 0; k < pending_.size(); ++k) {
+    const RayHit* hits = hits_.data() + k * kRays;
+    for (std::size_t i = 0; i < kRays; ++i) {
+      ranges_m_[i] = hits[i].hit() ? hits[i].distance + static_cast<float>(cfg_.range_noise_m * rng_.normal()) : 0.0F;
+    }
+    const PendingPacket& p = pending_[k];
+    const auto ts_us = static_cast<std::uint32_t>(std::fmod(p.timestamp_us, 3'600'000'000.0));
+    v::encode_ranges(cfg_.encoder, ts_us, p.azimuth_cdeg, ranges_m_, intensity_, {}, {}, packet_);
+    link_.send(packet_, p.t_ns);
+    ++packets_;
+  }
+  pending_.clear();
 }
 
 }  // namespace saflip::sim

@@ -201,18 +201,25 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
   std::int64_t next_log = kT0Ns;
   std::int64_t next_distance = kT0Ns;
 
+  // The LiDAR is cast once per flight-software cycle over the steps since the last one (one
+  // batch of a few thousand rays, split over the cores): the firmware reads packets only in its
+  // cycle, so they need only exist by then.
+  std::vector<TimedViewPose> lidar_track;
+  lidar_track.reserve(static_cast<std::size_t>(cycle_period_ns / kVehicleStepNs) + 2);
+  lidar_track.push_back({kT0Ns, vehicle.true_view_pose()});
   for (std::int64_t t = kT0Ns; t < t_end; t += kVehicleStepNs) {
     // Devices over one dynamics step.
-    const core::ViewPose from = vehicle.true_view_pose();
     vehicle.step(kVehicleStepNs);
     const std::int64_t t1 = t + kVehicleStepNs;
-    sim_lidar.advance(t, t1, from, vehicle.true_view_pose());
+    lidar_track.push_back({t1, vehicle.true_view_pose()});
     sim_imu.advance(t1, vehicle.state());
     can_bus.b().set_time(t1);
     autopilot.now_ns = t1;
     path.push_back(vehicle.state().p_map_m);
 
     if (t1 >= next_cycle) {
+      sim_lidar.advance(lidar_track);
+      lidar_track.erase(lidar_track.begin(), lidar_track.end() - 1);
       next_cycle += cycle_period_ns;
       const auto c0 = std::chrono::steady_clock::now();
       cycle->step(t1);

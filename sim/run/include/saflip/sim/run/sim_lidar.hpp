@@ -3,17 +3,27 @@
 // sequence's own time and writes byte-exact data packets with the firmware's own encoder, so the
 // flight software decodes exactly what a real sensor would have sent.
 //
-// Motion: the sensor pose is interpolated between the vehicle poses at the start and end of each
-// simulator step, per packet, so a scan taken while flying is smeared as a real one is.
+// Motion: the sensor pose is interpolated along the vehicle's track (poses at the simulator's
+// steps), per packet, so a scan taken while flying is smeared as a real one is.
 //
-// Host code: no allocation after construction; O(rays) per packet. One thread.
+// Speed: every packet's rays of one advance() are cast as one batch on a CastPool (the caller
+// may pass the whole track since the last flight-software cycle: a few thousand rays), and each
+// beam's direction in the sensor frame at the packet's first azimuth is computed once, so a
+// packet costs one rotation per ray.
+//
+// Host code: no allocation after construction; O(rays) per packet. Called from one thread (the
+// pool's workers run only inside advance()).
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
 
 #include "saflip/core/pose.hpp"
 #include "saflip/sim/common/random.hpp"
 #include "saflip/sim/run/memory_links.hpp"
+#include "saflip/sim/world/cast_pool.hpp"
 #include "saflip/sim/world/world.hpp"
 #include "saflip/velodyne/velodyne_encoder.hpp"
 
@@ -25,14 +35,26 @@ struct SimLidarConfig {
   double range_noise_m = 0.01;  // 1 sigma (VLP-16: +-3 cm typical accuracy)
   double max_range_m = 100.0;   // VLP-16 rated range; farther hits are no return
   std::uint64_t seed = 7;
+  unsigned cast_threads = 0;             // CastPool threads, the caller's included (0: one per core)
+  std::uint32_t max_batch_packets = 64;  // packets cast per batch at most (a longer track is split)
+};
+
+/// The vehicle's true pose at a simulator step.
+struct TimedViewPose {
+  std::int64_t t_ns = 0;
+  core::ViewPose pose{};
 };
 
 class SimVelodyne {
  public:
+  /// Allocates the ray buffers for max_batch_packets and starts the pool's threads.
   SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDatagramLink& link, std::int64_t t0_ns);
 
-  /// Emits every packet whose time falls in (t_from_ns, t_to_ns], the vehicle moving linearly
-  /// from `from` to `to` over that interval. O(packets x 384 rays).
+  /// Emits, in time order, every packet whose time falls in (track.front().t_ns,
+  /// track.back().t_ns], the vehicle moving linearly between consecutive track poses (times
+  /// increasing). O(packets x 384 rays).
+  void advance(std::span<const TimedViewPose> track);
+  /// The same over one straight segment.
   void advance(std::int64_t t_from_ns, std::int64_t t_to_ns, const core::ViewPose& from, const core::ViewPose& to);
 
   [[nodiscard]] std::uint64_t packets() const { return packets_; }
@@ -41,9 +63,16 @@ class SimVelodyne {
   static constexpr std::size_t kColumns = 24;  // firing sequences per single-return packet
   static constexpr std::size_t kRays = kColumns * drivers::velodyne::kLasers;
 
-  void emit_packet(std::int64_t t_ns, const core::Transform& T_map_sensor);
+  struct PendingPacket {
+    std::int64_t t_ns = 0;
+    double azimuth_cdeg = 0.0;
+    double timestamp_us = 0.0;
+  };
 
-  const World& world_;
+  void queue_packet(std::int64_t t_ns, const core::Transform& T_map_sensor);
+  void flush();
+
+  CastPool pool_;
   SimLidarConfig cfg_;
   MemoryDatagramLink& link_;
   Rng rng_;
@@ -52,9 +81,12 @@ class SimVelodyne {
   double azimuth_cdeg_ = 0.0;
   double azimuth_step_cdeg_;
   double timestamp_us_ = 0.0;
-  std::array<float, drivers::velodyne::kLasers> cos_w_{}, sin_w_{};  // by ring
-  std::array<Ray, kRays> rays_{};
-  std::array<RayHit, kRays> hits_{};
+  // Beam c * 16 + r of a packet, in the sensor frame, for a packet starting at azimuth 0: the
+  // laser's elevation and the azimuth the head has turned by its firing time.
+  std::array<Eigen::Vector3f, kRays> beam_sensor_{};
+  std::vector<PendingPacket> pending_;  // capacity max_batch_packets
+  std::vector<Ray> rays_;               // kRays per pending packet
+  std::vector<RayHit> hits_;
   std::array<float, kRays> ranges_m_{};
   std::array<std::uint8_t, kRays> intensity_{};
   std::array<std::uint8_t, drivers::velodyne::kPacketBytes> packet_{};
