@@ -18,10 +18,10 @@ constexpr double kRadPerCdeg = std::numbers::pi / 18000.0;
 }  // namespace
 
 SimVelodyne::SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDatagramLink& link, std::int64_t t0_ns)
-    : pool_(world, cfg.cast_threads),
+    : world_(world),
+      pool_(cfg.cast_threads),
       cfg_(cfg),
       link_(link),
-      rng_(cfg.seed),
       next_packet_ns_(t0_ns),
       period_ns_(v::packet_period_us(cfg.encoder.mode) * 1000.0),
       azimuth_step_cdeg_(v::azimuth_step_per_packet_cdeg(cfg.encoder)) {
@@ -47,6 +47,7 @@ SimVelodyne::SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDa
   pending_.reserve(cfg_.max_batch_packets);
   rays_.resize(static_cast<std::size_t>(cfg_.max_batch_packets) * kRays);
   hits_.resize(rays_.size());
+  bytes_.resize(cfg_.max_batch_packets);
 }
 
 void SimVelodyne::advance(std::int64_t t_from_ns, std::int64_t t_to_ns, const core::ViewPose& from,
@@ -92,26 +93,36 @@ void SimVelodyne::queue_packet(std::int64_t t_ns, const core::Transform& T_map_s
     out[i].t_min = 0.3F;
     out[i].t_max = static_cast<float>(cfg_.max_range_m);
   }
-  pending_.push_back(PendingPacket{t_ns, azimuth_cdeg_, timestamp_us_});
+  pending_.push_back(PendingPacket{t_ns, azimuth_cdeg_, timestamp_us_, queued_++});
   azimuth_cdeg_ = std::fmod(azimuth_cdeg_ + azimuth_step_cdeg_, 36000.0);
   timestamp_us_ += period_ns_ / 1000.0;
+}
+
+void SimVelodyne::make_packets(void* self, std::size_t begin, std::size_t end) {
+  auto& me = *static_cast<SimVelodyne*>(self);
+  std::array<float, kRays> ranges_m{};
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::span<const Ray> rays(me.rays_.data() + k * kRays, kRays);
+    const std::span<RayHit> hits(me.hits_.data() + k * kRays, kRays);
+    me.world_.cast_batch(rays, hits);
+    const PendingPacket& p = me.pending_[k];
+    Rng noise(me.cfg_.seed ^ (0x9E3779B97F4A7C15ULL * (p.number + 1)));
+    for (std::size_t i = 0; i < kRays; ++i) {
+      ranges_m[i] =
+          hits[i].hit() ? hits[i].distance + static_cast<float>(me.cfg_.range_noise_m * noise.normal()) : 0.0F;
+    }
+    const auto ts_us = static_cast<std::uint32_t>(std::fmod(p.timestamp_us, 3'600'000'000.0));
+    v::encode_ranges(me.cfg_.encoder, ts_us, p.azimuth_cdeg, ranges_m, me.intensity_, {}, {}, me.bytes_[k]);
+  }
 }
 
 void SimVelodyne::flush() {
   if (pending_.empty()) {
     return;
   }
-  const std::size_t n = pending_.size() * kRays;
-  pool_.cast(std::span<const Ray>(rays_.data(), n), std::span<RayHit>(hits_.data(), n));
+  pool_.run(pending_.size(), 1, &SimVelodyne::make_packets, this);
   for (std::size_t k = 0; k < pending_.size(); ++k) {
-    const RayHit* hits = hits_.data() + k * kRays;
-    for (std::size_t i = 0; i < kRays; ++i) {
-      ranges_m_[i] = hits[i].hit() ? hits[i].distance + static_cast<float>(cfg_.range_noise_m * rng_.normal()) : 0.0F;
-    }
-    const PendingPacket& p = pending_[k];
-    const auto ts_us = static_cast<std::uint32_t>(std::fmod(p.timestamp_us, 3'600'000'000.0));
-    v::encode_ranges(cfg_.encoder, ts_us, p.azimuth_cdeg, ranges_m_, intensity_, {}, {}, packet_);
-    link_.send(packet_, p.t_ns);
+    link_.send(bytes_[k], pending_[k].t_ns);
     ++packets_;
   }
   pending_.clear();

@@ -6,10 +6,12 @@
 // Motion: the sensor pose is interpolated along the vehicle's track (poses at the simulator's
 // steps), per packet, so a scan taken while flying is smeared as a real one is.
 //
-// Speed: every packet's rays of one advance() are cast as one batch on a CastPool (the caller
-// may pass the whole track since the last flight-software cycle: a few thousand rays), and each
-// beam's direction in the sensor frame at the packet's first azimuth is computed once, so a
-// packet costs one rotation per ray.
+// Speed: the packets of one advance() (the caller may pass the whole track since the last
+// flight-software cycle: a dozen packets) are cast, given their range noise and encoded in
+// parallel on a WorkerPool, one packet per task, and sent in order; each beam's direction in the
+// sensor frame at azimuth 0 is computed once, so a packet costs one rotation per ray. Each packet
+// draws its noise from its own generator (seeded by the LiDAR's seed and the packet's number), so
+// the bytes do not depend on the number of threads.
 //
 // Host code: no allocation after construction; O(rays) per packet. Called from one thread (the
 // pool's workers run only inside advance()).
@@ -22,8 +24,8 @@
 
 #include "saflip/core/pose.hpp"
 #include "saflip/sim/common/random.hpp"
+#include "saflip/sim/common/worker_pool.hpp"
 #include "saflip/sim/run/memory_links.hpp"
-#include "saflip/sim/world/cast_pool.hpp"
 #include "saflip/sim/world/world.hpp"
 #include "saflip/velodyne/velodyne_encoder.hpp"
 
@@ -35,7 +37,7 @@ struct SimLidarConfig {
   double range_noise_m = 0.01;  // 1 sigma (VLP-16: +-3 cm typical accuracy)
   double max_range_m = 100.0;   // VLP-16 rated range; farther hits are no return
   std::uint64_t seed = 7;
-  unsigned cast_threads = 0;             // CastPool threads, the caller's included (0: one per core)
+  unsigned cast_threads = 0;             // WorkerPool threads, the caller's included (0: one per core)
   std::uint32_t max_batch_packets = 64;  // packets cast per batch at most (a longer track is split)
 };
 
@@ -67,15 +69,18 @@ class SimVelodyne {
     std::int64_t t_ns = 0;
     double azimuth_cdeg = 0.0;
     double timestamp_us = 0.0;
+    std::uint64_t number = 0;  // packets queued before this one: seeds its noise
   };
 
   void queue_packet(std::int64_t t_ns, const core::Transform& T_map_sensor);
   void flush();
+  /// Casts, adds noise to and encodes pending packets [begin, end): a WorkerPool task.
+  static void make_packets(void* self, std::size_t begin, std::size_t end);
 
-  CastPool pool_;
+  const World& world_;
+  WorkerPool pool_;
   SimLidarConfig cfg_;
   MemoryDatagramLink& link_;
-  Rng rng_;
   std::int64_t next_packet_ns_;
   double period_ns_;
   double azimuth_cdeg_ = 0.0;
@@ -87,9 +92,9 @@ class SimVelodyne {
   std::vector<PendingPacket> pending_;  // capacity max_batch_packets
   std::vector<Ray> rays_;               // kRays per pending packet
   std::vector<RayHit> hits_;
-  std::array<float, kRays> ranges_m_{};
+  std::vector<std::array<std::uint8_t, drivers::velodyne::kPacketBytes>> bytes_;  // one per pending packet
   std::array<std::uint8_t, kRays> intensity_{};
-  std::array<std::uint8_t, drivers::velodyne::kPacketBytes> packet_{};
+  std::uint64_t queued_ = 0;
   std::uint64_t packets_ = 0;
 };
 
