@@ -72,8 +72,9 @@ void BM_WorldCastSingle(benchmark::State& state) {
   const auto rays = scan_rays(64, static_cast<std::uint32_t>(state.range(0)) / 64);
   std::vector<saflip::sim::RayHit> hits(rays.size());
   for (auto _ : state) {
-    for (std::size_t i = 0; i < rays.size(); ++i)
+    for (std::size_t i = 0; i < rays.size(); ++i) {
       hits[i] = w.cast(rays[i]);
+    }
     benchmark::DoNotOptimize(hits.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(rays.size()));

@@ -18,8 +18,9 @@ namespace {
 
 std::uint64_t le(const std::vector<std::uint8_t>& b, std::size_t at, int n) {
   std::uint64_t v = 0;
-  for (int i = n - 1; i >= 0; --i)
+  for (int i = n - 1; i >= 0; --i) {
     v = (v << 8U) | b.at(at + static_cast<std::size_t>(i));
+  }
   return v;
 }
 
@@ -109,8 +110,9 @@ TEST(McapWriter, GivenASampleFlightWhenWalkedRecordByRecordThenEveryLengthAndCrc
       const std::size_t records = body + 32 + comp_len + 8;
       EXPECT_EQ(le(b, body + 32 + comp_len, 8), size);
       EXPECT_EQ(crc32_update(0, {b.data() + records, size}), crc);
-      for (std::size_t r = records; r < records + size; r += 9 + le(b, r + 1, 8))
+      for (std::size_t r = records; r < records + size; r += 9 + le(b, r + 1, 8)) {
         messages_in_chunks += b[r] == 0x05 ? 1U : 0U;
+      }
     }
     if (op == 0x0F) {
       data_end_at = at;

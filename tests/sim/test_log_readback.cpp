@@ -23,11 +23,14 @@ RunResult run_reader(const std::string& mcap) {
                           "' '" + SAFLIP_MCAP_READER_SCRIPT + "' '" + mcap + "'";
   RunResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
+  if (p == nullptr) {
+    return r;
+  }
   std::array<char, 4096> buf{};
   std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0)
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) {
     r.out.append(buf.data(), n);
+  }
   r.status = ::pclose(p);
   return r;
 }

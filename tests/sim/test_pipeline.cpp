@@ -91,14 +91,18 @@ TEST(Pipeline, GivenAScriptedTwoRowInspectionOfTheRecededPitWallThenTheMetricsMe
         log.pose_estimate(uav.state().t_ns, uav.estimate().to_pose());
         const auto d =
             true_viewing_distance(*world, prm.camera, uav.true_view_pose(), prm.max_range_m, prm.distance_grid);
-        if (d) distance_series.emplace_back(static_cast<double>(uav.state().t_ns) * 1e-9, *d);
+        if (d) {
+          distance_series.emplace_back(static_cast<double>(uav.state().t_ns) * 1e-9, *d);
+        }
       }
       if (capture && detector.update(uav.state().t_ns, uav.true_view_pose(), id, ref, sw)) {
         const auto& c = detector.captures().back();
         log.capture(c.t_ns, static_cast<std::uint32_t>(detector.captures().size() - 1), c.pose, {0.2, 0.8, 0.2, 1.0});
         return true;
       }
-      if (!capture && (uav.state().p_map_m - ref.p_map_m).norm() < 0.3) return true;
+      if (!capture && (uav.state().p_map_m - ref.p_map_m).norm() < 0.3) {
+        return true;
+      }
     }
     return false;
   };

@@ -16,7 +16,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::unique_ptr<World> wall_world(TriangleMesh extra = {}) {
   TriangleMesh m = make_plane_wall(PlaneWallParams{});
-  if (extra.triangle_count() > 0) m.append(extra);
+  if (extra.triangle_count() > 0) {
+    m.append(extra);
+  }
   std::string error;
   auto w = World::create(std::move(m), error);
   EXPECT_NE(w, nullptr) << error;
@@ -68,7 +70,9 @@ TEST(ViewingDistance, GivenABenchedRoughWallThenTheRefinedSearchMatchesADenseRay
         r.origin_m = pose.p_map_m.cast<float>();
         r.direction = f.ray(grid_edge(i, 161), grid_edge(j, 161)).normalized().cast<float>();
         const RayHit h = w->cast(r);
-        if (h.hit()) dense = std::min(dense, static_cast<double>(h.distance));
+        if (h.hit()) {
+          dense = std::min(dense, static_cast<double>(h.distance));
+        }
       }
     }
     const auto refined = true_viewing_distance(*w, cam, pose, 200.0);
@@ -128,8 +132,9 @@ TEST(Coverage, GivenOneImageOfARegionThenCoverageIsTheFootprintShareAndRangeLimi
   const auto samples = sample_roi_surface(w->mesh(), roi, 0.25, 1);
   // 20 m x 20 m at one sample per 0.0625 m^2.
   EXPECT_NEAR(static_cast<double>(samples.size()), 6400.0, 300.0);
-  for (const auto& s : samples)
+  for (const auto& s : samples) {
     ASSERT_TRUE(roi.contains(s.p_map_m));
+  }
   const core::ViewPose pose = at(0, -20, 20);
   const double half_h = 20.0 * std::tan(0.5 * cam.vfov_rad);  // 8.28 m; x is fully covered (13.9 m)
   EXPECT_NEAR(coverage(*w, cam, std::span(&pose, 1), samples, 30.0), 2.0 * half_h / 20.0, 0.02);

@@ -107,8 +107,9 @@ TEST(MetricsJson, GivenAScoredMissionThenTheFileHasExactlyTheIssueKeysWithNullFo
   std::ifstream f(path);
   const nlohmann::json j = nlohmann::json::parse(f);
   std::set<std::string> keys;
-  for (const auto& [k, v] : j.items())
+  for (const auto& [k, v] : j.items()) {
     keys.insert(k);
+  }
   const std::set<std::string> expected = {"viewing_distance_error_m",
                                           "forward_overlap",
                                           "side_overlap",

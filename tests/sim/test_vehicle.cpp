@@ -68,7 +68,9 @@ TEST(Multirotor, GivenSteadyWindThenTheIntegralHoldsTheHoverPoint) {
   double early_error = 0.0;
   for (int i = 0; i < 6000; ++i) {
     m.step(kStep);
-    if (i < 300) early_error = std::max(early_error, (m.state().p_map_m - Eigen::Vector3d(0, 0, 10)).norm());
+    if (i < 300) {
+      early_error = std::max(early_error, (m.state().p_map_m - Eigen::Vector3d(0, 0, 10)).norm());
+    }
   }
   EXPECT_GT(early_error, 0.1);  // the wind did push it
   EXPECT_LT((m.state().p_map_m - Eigen::Vector3d(0, 0, 10)).norm(), 0.01);

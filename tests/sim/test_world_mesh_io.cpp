@@ -36,7 +36,9 @@ float hit_from_origin_side(const TriangleMesh& m) {
   std::string error;
   const auto w = World::create(m, error);
   EXPECT_NE(w, nullptr) << error;
-  if (w == nullptr) return -1.0F;
+  if (w == nullptr) {
+    return -1.0F;
+  }
   Ray r;
   r.origin_m = {5.0F, -1.0F, 5.0F};
   r.direction = {0.0F, 1.0F, 0.0F};

@@ -47,14 +47,30 @@ std::size_t size_of(Scalar s) {
 }
 
 std::optional<Scalar> ply_scalar(std::string_view n) {
-  if (n == "char" || n == "int8") return Scalar::kI8;
-  if (n == "uchar" || n == "uint8") return Scalar::kU8;
-  if (n == "short" || n == "int16") return Scalar::kI16;
-  if (n == "ushort" || n == "uint16") return Scalar::kU16;
-  if (n == "int" || n == "int32") return Scalar::kI32;
-  if (n == "uint" || n == "uint32") return Scalar::kU32;
-  if (n == "float" || n == "float32") return Scalar::kF32;
-  if (n == "double" || n == "float64") return Scalar::kF64;
+  if (n == "char" || n == "int8") {
+    return Scalar::kI8;
+  }
+  if (n == "uchar" || n == "uint8") {
+    return Scalar::kU8;
+  }
+  if (n == "short" || n == "int16") {
+    return Scalar::kI16;
+  }
+  if (n == "ushort" || n == "uint16") {
+    return Scalar::kU16;
+  }
+  if (n == "int" || n == "int32") {
+    return Scalar::kI32;
+  }
+  if (n == "uint" || n == "uint32") {
+    return Scalar::kU32;
+  }
+  if (n == "float" || n == "float32") {
+    return Scalar::kF32;
+  }
+  if (n == "double" || n == "float64") {
+    return Scalar::kF64;
+  }
   return std::nullopt;
 }
 

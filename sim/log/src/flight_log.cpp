@@ -13,7 +13,9 @@ bool FlightLog::open(const std::string& path, const Options& options, std::strin
   options_ = options;
   McapWriter::Options writer_options;
   writer_options.chunk_size = options.chunk_size;
-  if (!writer_.open(path, writer_options, error)) return false;
+  if (!writer_.open(path, writer_options, error)) {
+    return false;
+  }
   using foxglove::Schema;
   auto schema = [&](Schema s) {
     return writer_.add_schema(foxglove::schema_name(s), "jsonschema", foxglove::schema_text(s));
@@ -54,22 +56,28 @@ bool FlightLog::reference(std::int64_t t_ns, const core::ViewPose& ref) {
 bool FlightLog::horizon(std::int64_t t_ns, std::span<const core::ViewPose> horizon) {
   std::vector<core::Pose> poses;
   poses.reserve(horizon.size());
-  for (const auto& v : horizon)
+  for (const auto& v : horizon) {
     poses.push_back(v.to_pose());
+  }
   return put(horizon_, t_ns, foxglove::poses_in_frame(t_ns, kFrame, poses));
 }
 
 bool FlightLog::scan(std::int64_t t_ns, std::span<const Eigen::Vector3f> points_map_m) {
   std::size_t finite = 0;
-  for (const auto& p : points_map_m)
+  for (const auto& p : points_map_m) {
     finite += p.allFinite() ? 1U : 0U;
+  }
   const std::size_t keep_every = std::max<std::size_t>(
       1, (finite + options_.max_cloud_points - 1) / std::max<std::size_t>(options_.max_cloud_points, 1));
   thinned_.clear();
   std::size_t k = 0;
   for (const auto& p : points_map_m) {
-    if (!p.allFinite()) continue;
-    if (k++ % keep_every == 0) thinned_.push_back(p);
+    if (!p.allFinite()) {
+      continue;
+    }
+    if (k++ % keep_every == 0) {
+      thinned_.push_back(p);
+    }
   }
   return put(scan_, t_ns, foxglove::point_cloud(t_ns, kFrame, thinned_));
 }

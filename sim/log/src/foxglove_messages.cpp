@@ -34,8 +34,9 @@ json pose_in_frame(std::int64_t t_ns, std::string_view frame_id, const core::Pos
 
 json poses_in_frame(std::int64_t t_ns, std::string_view frame_id, std::span<const core::Pose> poses) {
   json arr = json::array();
-  for (const auto& p : poses)
+  for (const auto& p : poses) {
     arr.push_back(pose(p));
+  }
   return {{"timestamp", time(t_ns)}, {"frame_id", frame_id}, {"poses", arr}};
 }
 
@@ -43,7 +44,9 @@ json point_cloud(std::int64_t t_ns, std::string_view frame_id, std::span<const E
   std::vector<std::uint8_t> data;
   data.reserve(points.size() * 12);
   for (const auto& p : points) {
-    if (!p.allFinite()) continue;
+    if (!p.allFinite()) {
+      continue;
+    }
     const float v[3] = {p.x(), p.y(), p.z()};
     std::uint8_t bytes[12];
     std::memcpy(bytes, v, sizeof bytes);  // little-endian host (x86-64, aarch64), as the schema wants
@@ -85,8 +88,9 @@ json scene_update(std::int64_t t_ns, std::string_view frame_id, std::span<const 
                        {"text", t.text}});
     }
     json metadata = json::array();
-    for (const auto& [k, v] : e.metadata)
+    for (const auto& [k, v] : e.metadata) {
       metadata.push_back({{"key", k}, {"value", v}});
+    }
     out_entities.push_back({{"timestamp", time(t_ns)},
                             {"frame_id", frame_id},
                             {"id", e.id},
@@ -130,7 +134,9 @@ std::string base64(std::span<const std::uint8_t> bytes) {
   const std::size_t rest = bytes.size() - i;
   if (rest > 0) {
     std::uint32_t v = static_cast<std::uint32_t>(bytes[i]) << 16U;
-    if (rest == 2) v |= static_cast<std::uint32_t>(bytes[i + 1]) << 8U;
+    if (rest == 2) {
+      v |= static_cast<std::uint32_t>(bytes[i + 1]) << 8U;
+    }
     out += kAlphabet[(v >> 18U) & 63U];
     out += kAlphabet[(v >> 12U) & 63U];
     out += rest == 2 ? kAlphabet[(v >> 6U) & 63U] : '=';

@@ -52,8 +52,9 @@ json array_of(json items, const char* description) {
 
 json enum_of(const char* title, const char* description, std::initializer_list<std::pair<const char*, int>> values) {
   json one_of = json::array();
-  for (const auto& [name, value] : values)
+  for (const auto& [name, value] : values) {
     one_of.push_back({{"title", name}, {"const", value}});
+  }
   return {{"title", title}, {"description", description}, {"oneOf", one_of}};
 }
 

@@ -26,8 +26,9 @@ std::array<std::uint32_t, 256> make_crc_table() {
   std::array<std::uint32_t, 256> t{};
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k)
+    for (int k = 0; k < 8; ++k) {
       c = (c & 1U) != 0 ? 0xEDB88320U ^ (c >> 1U) : c >> 1U;
+    }
     t[i] = c;
   }
   return t;
@@ -59,8 +60,9 @@ class Bytes {
 
  private:
   void le(std::uint64_t x, int n) {
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
       v.push_back(static_cast<std::uint8_t>(x >> (8 * i)));
+    }
   }
 };
 
@@ -77,8 +79,9 @@ std::vector<std::uint8_t> record(std::uint8_t op, const Bytes& body) {
 std::uint32_t crc32_update(std::uint32_t crc, std::span<const std::uint8_t> data) {
   static const std::array<std::uint32_t, 256> table = make_crc_table();
   std::uint32_t c = ~crc;
-  for (const std::uint8_t b : data)
+  for (const std::uint8_t b : data) {
     c = table[(c ^ b) & 0xFFU] ^ (c >> 8U);
+  }
   return ~c;
 }
 
@@ -88,12 +91,16 @@ McapWriter::~McapWriter() {
 }
 
 bool McapWriter::put(std::span<const std::uint8_t> bytes) {
-  if (file_ == nullptr || io_error_) return false;
+  if (file_ == nullptr || io_error_) {
+    return false;
+  }
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
     io_error_ = true;
     return false;
   }
-  if (in_data_section_) data_crc_ = crc32_update(data_crc_, bytes);
+  if (in_data_section_) {
+    data_crc_ = crc32_update(data_crc_, bytes);
+  }
   offset_ += bytes.size();
   return true;
 }
@@ -137,7 +144,9 @@ bool McapWriter::open(const std::string& path, const Options& options, std::stri
 }
 
 std::uint16_t McapWriter::add_schema(std::string_view name, std::string_view encoding, std::string_view data) {
-  if (file_ == nullptr || schema_records_.size() >= 0xFFFEU) return 0;
+  if (file_ == nullptr || schema_records_.size() >= 0xFFFEU) {
+    return 0;
+  }
   const auto id = static_cast<std::uint16_t>(schema_records_.size() + 1);
   Bytes b;
   b.u16(id);
@@ -153,7 +162,9 @@ std::uint16_t McapWriter::add_schema(std::string_view name, std::string_view enc
 std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, std::string_view topic,
                                       std::string_view message_encoding,
                                       const std::map<std::string, std::string>& metadata) {
-  if (file_ == nullptr || schema_id > schema_records_.size() || channel_records_.size() >= 0xFFFEU) return 0xFFFF;
+  if (file_ == nullptr || schema_id > schema_records_.size() || channel_records_.size() >= 0xFFFEU) {
+    return 0xFFFF;
+  }
   const auto id = static_cast<std::uint16_t>(channel_records_.size());
   Bytes b;
   b.u16(id);
@@ -191,17 +202,23 @@ bool McapWriter::write(std::uint16_t channel_id, std::uint64_t log_time_ns, std:
   }
   chunk_start_time_ = std::min(chunk_start_time_, log_time_ns);
   chunk_end_time_ = std::max(chunk_end_time_, log_time_ns);
-  if (message_count_ == 0) start_time_ = end_time_ = log_time_ns;
+  if (message_count_ == 0) {
+    start_time_ = end_time_ = log_time_ns;
+  }
   start_time_ = std::min(start_time_, log_time_ns);
   end_time_ = std::max(end_time_, log_time_ns);
   ++message_count_;
   ++channel_counts_[channel_id];
-  if (chunk_.size() >= options_.chunk_size) return flush_chunk();
+  if (chunk_.size() >= options_.chunk_size) {
+    return flush_chunk();
+  }
   return true;
 }
 
 bool McapWriter::flush_chunk() {
-  if (chunk_.empty()) return true;
+  if (chunk_.empty()) {
+    return true;
+  }
   ChunkIndex ci;
   ci.start_time = chunk_has_messages_ ? chunk_start_time_ : 0;
   ci.end_time = chunk_has_messages_ ? chunk_end_time_ : 0;
@@ -239,7 +256,9 @@ bool McapWriter::flush_chunk() {
 }
 
 bool McapWriter::close(std::string& error) {
-  if (file_ == nullptr) return true;
+  if (file_ == nullptr) {
+    return true;
+  }
   flush_chunk();
   // Data End carries the CRC of every byte before it, leading magic included.
   Bytes de;
@@ -259,10 +278,13 @@ bool McapWriter::close(std::string& error) {
     put(rec);
   };
   auto group = [&](std::uint8_t op, const std::vector<std::vector<std::uint8_t>>& recs) {
-    if (recs.empty()) return;
+    if (recs.empty()) {
+      return;
+    }
     const std::uint64_t start = offset_;
-    for (const auto& r : recs)
+    for (const auto& r : recs) {
       put_summary(r);
+    }
     groups.push_back({op, start, offset_ - start});
   };
   group(kSchema, schema_records_);

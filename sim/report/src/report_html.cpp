@@ -17,7 +17,9 @@ struct Range {
   double lo = std::numeric_limits<double>::infinity();
   double hi = -std::numeric_limits<double>::infinity();
   void add(double v) {
-    if (!std::isfinite(v)) return;
+    if (!std::isfinite(v)) {
+      return;
+    }
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
@@ -40,8 +42,9 @@ std::string capture_title(std::size_t i, const ReportCapture& c) {
 
 void error_legend(svg::Plot& plot, double x, double y) {
   plot.text_px(x, y - 4, "viewing-distance error", "start", 10);
-  for (int i = 0; i < 30; ++i)
+  for (int i = 0; i < 30; ++i) {
     plot.rect_px(x + i * 4.0, y, 4.0, 8.0, error_colour(1.5 * i / 29.0));
+  }
   plot.text_px(x, y + 19, "0", "middle", 9);
   plot.text_px(x + 60, y + 19, "0.75", "middle", 9);
   plot.text_px(x + 120, y + 19, "\u2265 1.5 m", "middle", 9);
@@ -57,22 +60,27 @@ std::string top_view(const ReportData& d) {
     rx.add(p.x());
     ry.add(p.y());
   }
-  for (const auto& o : d.top_view_outlines_xy)
+  for (const auto& o : d.top_view_outlines_xy) {
     for (const auto& p : o) {
       rx.add(p.x());
       ry.add(p.y());
     }
+  }
   rx.pad(0.05, 5.0);
   ry.pad(0.05, 5.0);
   svg::Plot plot(900, 520, rx.lo, rx.hi, ry.lo, ry.hi, true);
   plot.axes("x east (m)", "y north (m)");
-  for (const auto& o : d.top_view_outlines_xy)
+  for (const auto& o : d.top_view_outlines_xy) {
     plot.polyline(o, "#8d6e63", 1.2, "4 3");
+  }
   std::vector<Eigen::Vector2d> path;
-  for (const auto& p : d.path_m)
+  for (const auto& p : d.path_m) {
     path.emplace_back(p.x(), p.y());
+  }
   plot.polyline(path, "#1565c0", 1.5);
-  if (!path.empty()) plot.circle(path.front(), 5, "#ffffff", "start");
+  if (!path.empty()) {
+    plot.circle(path.front(), 5, "#ffffff", "start");
+  }
   for (std::size_t i = 0; i < d.captures.size(); ++i) {
     const auto& c = d.captures[i];
     plot.circle(c.pose.p_map_m.head<2>(), 3, error_colour(c.viewing_distance_error_m), capture_title(i, c));
@@ -88,11 +96,12 @@ std::string top_view(const ReportData& d) {
 
 std::string face_view(const ReportData& d) {
   Range rs, rz;
-  for (const auto& c : d.captures)
+  for (const auto& c : d.captures) {
     for (const auto& p : c.footprint_unrolled) {
       rs.add(p.x());
       rz.add(p.y());
     }
+  }
   std::vector<Eigen::Vector2d> marks;
   for (const auto& w : d.landmarks_m) {
     marks.push_back(d.unroller.unroll(w));
@@ -125,7 +134,9 @@ std::string distance_view(const ReportData& d) {
   }
   for (const auto& c : d.captures) {
     rt.add(c.t_s);
-    if (c.d_true_m) rd.add(*c.d_true_m);
+    if (c.d_true_m) {
+      rd.add(*c.d_true_m);
+    }
   }
   rd.add(d.d_view_m);
   rt.pad(0.0, 1.0);
@@ -138,8 +149,9 @@ std::string distance_view(const ReportData& d) {
   plot.polyline(d.viewing_distance_series, "#1565c0", 1.3);
   for (std::size_t i = 0; i < d.captures.size(); ++i) {
     const auto& c = d.captures[i];
-    if (c.d_true_m)
+    if (c.d_true_m) {
       plot.circle({c.t_s, *c.d_true_m}, 2.5, error_colour(c.viewing_distance_error_m), capture_title(i, c));
+    }
   }
   plot.text_px(80, 30, "d_view = " + num(d.d_view_m) + " m (dashed), captures as dots", "start", 10);
   return plot.str();
@@ -149,24 +161,33 @@ std::string overlap_view(const ReportData& d) {
   constexpr int kBins = 20;
   int fwd[kBins] = {}, side[kBins] = {};
   auto bin = [](double v) { return std::clamp(static_cast<int>(std::floor(v * kBins)), 0, kBins - 1); };
-  for (const double v : d.forward_overlaps)
-    if (std::isfinite(v)) ++fwd[bin(v)];
-  for (const double v : d.side_overlaps)
-    if (std::isfinite(v)) ++side[bin(v)];
+  for (const double v : d.forward_overlaps) {
+    if (std::isfinite(v)) {
+      ++fwd[bin(v)];
+    }
+  }
+  for (const double v : d.side_overlaps) {
+    if (std::isfinite(v)) {
+      ++side[bin(v)];
+    }
+  }
   int peak = 1;
-  for (int i = 0; i < kBins; ++i)
+  for (int i = 0; i < kBins; ++i) {
     peak = std::max({peak, fwd[i], side[i]});
+  }
   svg::Plot plot(900, 300, 0.0, 1.0, 0.0, peak * 1.1);
   plot.axes("overlap (fraction of the image)", "image pairs");
   const double w = 1.0 / kBins;
   for (int i = 0; i < kBins; ++i) {
     const double x = i * w;
-    if (fwd[i] > 0)
+    if (fwd[i] > 0) {
       plot.rect(x + 0.05 * w, 0, x + 0.5 * w, fwd[i], "#1565c0", 0.85,
                 "forward " + num(x) + "-" + num(x + w) + ": " + std::to_string(fwd[i]));
-    if (side[i] > 0)
+    }
+    if (side[i] > 0) {
       plot.rect(x + 0.5 * w, 0, x + 0.95 * w, side[i], "#ef6c00", 0.85,
                 "side " + num(x) + "-" + num(x + w) + ": " + std::to_string(side[i]));
+    }
   }
   const std::vector<Eigen::Vector2d> gamma = {{d.gamma_h, 0.0}, {d.gamma_h, peak * 1.1}};
   plot.polyline(gamma, "#2e7d32", 1.5, "6 4");
@@ -180,19 +201,21 @@ std::string overlap_view(const ReportData& d) {
 
 void flatten(const nlohmann::json& j, const std::string& prefix, std::string& rows) {
   if (j.is_object()) {
-    for (const auto& [k, v] : j.items())
+    for (const auto& [k, v] : j.items()) {
       flatten(v, prefix.empty() ? k : prefix + "." + k, rows);
+    }
     return;
   }
   std::string value;
-  if (j.is_null())
+  if (j.is_null()) {
     value = "\u2014";
-  else if (j.is_number_float())
+  } else if (j.is_number_float()) {
     value = num(j.get<double>(), 5);
-  else if (j.is_string())
+  } else if (j.is_string()) {
     value = j.get<std::string>();
-  else
+  } else {
     value = j.dump();
+  }
   rows += "<tr><td>" + escape(prefix) + "</td><td>" + escape(value) + "</td></tr>\n";
 }
 
@@ -202,8 +225,9 @@ std::string render_report_html(const ReportData& d) {
   std::string metrics_rows;
   flatten(d.metrics, "", metrics_rows);
   std::string event_rows;
-  for (const auto& e : d.events)
+  for (const auto& e : d.events) {
     event_rows += "<tr><td>" + num(e.t_s, 6) + "</td><td>" + escape(e.text) + "</td></tr>\n";
+  }
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" + escape(d.title) +
           " \u2014 saflip mission report</title>\n";
@@ -250,9 +274,15 @@ void add_scored_captures(ReportData& data, const World& world, const ScoringPara
     if (i < score.per_capture.size()) {
       const auto& cs = score.per_capture[i];
       rc.d_true_m = cs.d_true_m;
-      if (cs.d_true_m) rc.viewing_distance_error_m = std::abs(*cs.d_true_m - params.d_view_m);
-      if (cs.forward_overlap) data.forward_overlaps.push_back(*cs.forward_overlap);
-      if (cs.side_overlap) data.side_overlaps.push_back(*cs.side_overlap);
+      if (cs.d_true_m) {
+        rc.viewing_distance_error_m = std::abs(*cs.d_true_m - params.d_view_m);
+      }
+      if (cs.forward_overlap) {
+        data.forward_overlaps.push_back(*cs.forward_overlap);
+      }
+      if (cs.side_overlap) {
+        data.side_overlaps.push_back(*cs.side_overlap);
+      }
     }
     for (const auto& p : image_footprint(world, params.camera, captures[i].pose, 8, params.max_range_m)) {
       rc.footprint_unrolled.push_back(data.unroller.unroll(p));

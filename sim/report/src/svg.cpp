@@ -35,18 +35,23 @@ std::string escape(std::string_view text) {
 
 std::vector<double> nice_ticks(double lo, double hi, int count) {
   std::vector<double> ticks;
-  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || count < 2) return ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || count < 2) {
+    return ticks;
+  }
   const double raw = (hi - lo) / (count - 1);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double f = raw / mag;
   const double step = (f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0) * mag;
-  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step)
+  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step) {
     ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  }
   return ticks;
 }
 
 std::string num(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
+  if (!std::isfinite(v)) {
+    return "-";
+  }
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
@@ -115,31 +120,43 @@ void Plot::axes(std::string_view x_label, std::string_view y_label) {
 
 void Plot::polyline(std::span<const Eigen::Vector2d> pts, std::string_view stroke, double width,
                     std::string_view dash) {
-  if (pts.size() < 2) return;
+  if (pts.size() < 2) {
+    return;
+  }
   body_ += "<polyline fill=\"none\" stroke=\"" + escape(stroke) + "\" stroke-width=\"" + num(width) + "\"";
-  if (!dash.empty()) body_ += " stroke-dasharray=\"" + escape(dash) + "\"";
+  if (!dash.empty()) {
+    body_ += " stroke-dasharray=\"" + escape(dash) + "\"";
+  }
   body_ += " points=\"";
-  for (const auto& p : pts)
+  for (const auto& p : pts) {
     body_ += f1(px(p.x())) + "," + f1(py(p.y())) + " ";
+  }
   body_ += "\"/>\n";
 }
 
 void Plot::polygon(std::span<const Eigen::Vector2d> pts, std::string_view fill, double fill_opacity,
                    std::string_view stroke, std::string_view title) {
-  if (pts.size() < 3) return;
+  if (pts.size() < 3) {
+    return;
+  }
   body_ += "<polygon fill=\"" + escape(fill) + "\" fill-opacity=\"" + num(fill_opacity) + "\" stroke=\"" +
            escape(stroke) + "\" stroke-width=\"0.8\" points=\"";
-  for (const auto& p : pts)
+  for (const auto& p : pts) {
     body_ += f1(px(p.x())) + "," + f1(py(p.y())) + " ";
+  }
   body_ += "\">";
-  if (!title.empty()) body_ += "<title>" + escape(title) + "</title>";
+  if (!title.empty()) {
+    body_ += "<title>" + escape(title) + "</title>";
+  }
   body_ += "</polygon>\n";
 }
 
 void Plot::circle(const Eigen::Vector2d& p, double radius_px, std::string_view fill, std::string_view title) {
   body_ += "<circle cx=\"" + f1(px(p.x())) + "\" cy=\"" + f1(py(p.y())) + "\" r=\"" + num(radius_px) + "\" fill=\"" +
            escape(fill) + "\" stroke=\"#333\" stroke-width=\"0.5\">";
-  if (!title.empty()) body_ += "<title>" + escape(title) + "</title>";
+  if (!title.empty()) {
+    body_ += "<title>" + escape(title) + "</title>";
+  }
   body_ += "</circle>\n";
 }
 
@@ -147,7 +164,9 @@ void Plot::square(const Eigen::Vector2d& p, double half_px, std::string_view fil
   body_ += "<rect x=\"" + f1(px(p.x()) - half_px) + "\" y=\"" + f1(py(p.y()) - half_px) + "\" width=\"" +
            num(2 * half_px) + "\" height=\"" + num(2 * half_px) + "\" fill=\"" + escape(fill) +
            "\" stroke=\"#000\" stroke-width=\"0.8\">";
-  if (!title.empty()) body_ += "<title>" + escape(title) + "</title>";
+  if (!title.empty()) {
+    body_ += "<title>" + escape(title) + "</title>";
+  }
   body_ += "</rect>\n";
 }
 
@@ -157,7 +176,9 @@ void Plot::rect(double x0, double y0, double x1, double y1, std::string_view fil
   const double ya = std::min(py(y0), py(y1)), yb = std::max(py(y0), py(y1));
   body_ += "<rect x=\"" + f1(xa) + "\" y=\"" + f1(ya) + "\" width=\"" + f1(xb - xa) + "\" height=\"" + f1(yb - ya) +
            "\" fill=\"" + escape(fill) + "\" fill-opacity=\"" + num(opacity) + "\">";
-  if (!title.empty()) body_ += "<title>" + escape(title) + "</title>";
+  if (!title.empty()) {
+    body_ += "<title>" + escape(title) + "</title>";
+  }
   body_ += "</rect>\n";
 }
 

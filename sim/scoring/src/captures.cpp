@@ -12,7 +12,9 @@ bool CaptureDetector::reached(const core::ViewPose& true_pose, const core::ViewP
 
 bool CaptureDetector::update(std::int64_t t_ns, const core::ViewPose& true_pose, std::uint32_t reference_id,
                              const core::ViewPose& reference, int sweep) {
-  if (done_.count(reference_id) != 0 || !reached(true_pose, reference)) return false;
+  if (done_.count(reference_id) != 0 || !reached(true_pose, reference)) {
+    return false;
+  }
   done_.insert(reference_id);
   captures_.push_back({reference_id, sweep, t_ns, true_pose, reference});
   return true;

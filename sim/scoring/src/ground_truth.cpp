@@ -23,7 +23,9 @@ std::optional<double> true_viewing_distance(const World& world, const CameraMode
                                             double max_range_m, int grid) {
   const CameraFrame f(cam, body);
   SurfacePoint sp;
-  if (world.nearest(body.p_map_m, max_range_m, sp) && f.in_frustum(sp.p_map_m)) return sp.distance_m;
+  if (world.nearest(body.p_map_m, max_range_m, sp) && f.in_frustum(sp.p_map_m)) {
+    return sp.distance_m;
+  }
   // Coarse to fine: an edge-inclusive grid over the image, then twice more over a window of two
   // cells around the best ray (clamped to the image, so the image edges stay sampled).
   const int n = std::max(grid, 3);
@@ -44,7 +46,9 @@ std::optional<double> true_viewing_distance(const World& world, const CameraMode
         }
       }
     }
-    if (!std::isfinite(best)) return std::nullopt;
+    if (!std::isfinite(best)) {
+      return std::nullopt;
+    }
     const double hu = 2.0 * (u1 - u0) / (n - 1);
     const double hv = 2.0 * (v1 - v0) / (n - 1);
     u0 = std::max(-1.0, best_u - hu);
@@ -57,8 +61,12 @@ std::optional<double> true_viewing_distance(const World& world, const CameraMode
 
 bool visible_from(const World& world, const CameraFrame& camera, const Eigen::Vector3d& p_map_m,
                   const Eigen::Vector3d& normal) {
-  if (!camera.in_frustum(p_map_m)) return false;
-  if (!(normal.dot(camera.origin_m - p_map_m) > 0.0)) return false;  // rock is solid: back faces are hidden
+  if (!camera.in_frustum(p_map_m)) {
+    return false;
+  }
+  if (!(normal.dot(camera.origin_m - p_map_m) > 0.0)) {
+    return false;  // rock is solid: back faces are hidden
+  }
   return !world.occluded(camera.origin_m, p_map_m);
 }
 
@@ -72,20 +80,30 @@ std::optional<double> image_overlap(const World& world, const CameraModel& cam, 
     for (int j = 0; j < grid_v; ++j) {
       const Eigen::Vector3d d = fa.ray(grid_centre(i, grid_u), grid_centre(j, grid_v)).normalized();
       const RayHit h = cast_from(world, fa.origin_m, d, max_range_m);
-      if (!h.hit()) continue;
+      if (!h.hit()) {
+        continue;
+      }
       ++hits;
       const Eigen::Vector3d p = fa.origin_m + d * static_cast<double>(h.distance);
-      if (visible_from(world, fb, p, h.normal.cast<double>())) ++seen;
+      if (visible_from(world, fb, p, h.normal.cast<double>())) {
+        ++seen;
+      }
     }
   }
-  if (hits == 0) return std::nullopt;
+  if (hits == 0) {
+    return std::nullopt;
+  }
   return static_cast<double>(seen) / hits;
 }
 
 bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
-  if (p.z() < z_min_m || p.z() > z_max_m) return false;
-  if (polygon_xy_m.size() < 3) return true;  // no polygon: the whole world in the z band
-  bool inside = false;                       // even-odd rule
+  if (p.z() < z_min_m || p.z() > z_max_m) {
+    return false;
+  }
+  if (polygon_xy_m.size() < 3) {
+    return true;  // no polygon: the whole world in the z band
+  }
+  bool inside = false;  // even-odd rule
   for (std::size_t i = 0, j = polygon_xy_m.size() - 1; i < polygon_xy_m.size(); j = i++) {
     const Eigen::Vector2d& a = polygon_xy_m[i];
     const Eigen::Vector2d& b = polygon_xy_m[j];
@@ -99,12 +117,16 @@ bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
 std::vector<SurfaceSample> sample_roi_surface(const TriangleMesh& mesh, const RegionOfInterest& roi, double spacing_m,
                                               std::uint64_t seed) {
   std::vector<SurfaceSample> out;
-  if (!(spacing_m > 0.0)) return out;
+  if (!(spacing_m > 0.0)) {
+    return out;
+  }
   Rng rng(seed);
   const double per_m2 = 1.0 / (spacing_m * spacing_m);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const SurfaceKind kind = t < mesh.kinds.size() ? mesh.kinds[t] : SurfaceKind::kUnknown;
-    if (!roi.kinds.empty() && std::find(roi.kinds.begin(), roi.kinds.end(), kind) == roi.kinds.end()) continue;
+    if (!roi.kinds.empty() && std::find(roi.kinds.begin(), roi.kinds.end(), kind) == roi.kinds.end()) {
+      continue;
+    }
     const double expected = mesh.area(t) * per_m2;
     // Stochastic rounding keeps the density right for triangles smaller than one sample.
     const auto n = static_cast<int>(std::floor(expected + rng.uniform()));
@@ -121,7 +143,9 @@ std::vector<SurfaceSample> sample_roi_surface(const TriangleMesh& mesh, const Re
         r2 = 1.0 - r2;
       }
       const Eigen::Vector3d p = a + (b - a) * r1 + (c - a) * r2;
-      if (roi.contains(p)) out.push_back({p, normal});
+      if (roi.contains(p)) {
+        out.push_back({p, normal});
+      }
     }
   }
   return out;
@@ -129,11 +153,15 @@ std::vector<SurfaceSample> sample_roi_surface(const TriangleMesh& mesh, const Re
 
 double coverage(const World& world, const CameraModel& cam, std::span<const core::ViewPose> poses,
                 std::span<const SurfaceSample> samples, double max_distance_m) {
-  if (samples.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (samples.empty()) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   std::size_t seen = 0;
   for (const auto& s : samples) {
     for (const auto& pose : poses) {
-      if ((s.p_map_m - pose.p_map_m).norm() > max_distance_m) continue;
+      if ((s.p_map_m - pose.p_map_m).norm() > max_distance_m) {
+        continue;
+      }
       const CameraFrame f(cam, pose);
       if (visible_from(world, f, s.p_map_m, s.normal)) {
         ++seen;
@@ -149,24 +177,32 @@ double min_clearance(const World& world, std::span<const Eigen::Vector3d> path_m
   double best = std::numeric_limits<double>::infinity();
   auto probe = [&](const Eigen::Vector3d& p) {
     SurfacePoint sp;
-    if (world.nearest(p, std::min(best, search_radius_m), sp)) best = std::min(best, sp.distance_m);
+    if (world.nearest(p, std::min(best, search_radius_m), sp)) {
+      best = std::min(best, sp.distance_m);
+    }
   };
-  if (path_m.size() == 1) probe(path_m[0]);
+  if (path_m.size() == 1) {
+    probe(path_m[0]);
+  }
   for (std::size_t i = 0; i + 1 < path_m.size(); ++i) {
     const Eigen::Vector3d d = path_m[i + 1] - path_m[i];
     const double len = d.norm();
     const int n = std::max(1, static_cast<int>(std::ceil(len / std::max(step_m, 1e-3))));
-    for (int k = 0; k < n; ++k)
+    for (int k = 0; k < n; ++k) {
       probe(path_m[i] + d * (static_cast<double>(k) / n));
+    }
   }
-  if (path_m.size() > 1) probe(path_m.back());
+  if (path_m.size() > 1) {
+    probe(path_m.back());
+  }
   return best;
 }
 
 double path_length(std::span<const Eigen::Vector3d> path_m) {
   double sum = 0.0;
-  for (std::size_t i = 0; i + 1 < path_m.size(); ++i)
+  for (std::size_t i = 0; i + 1 < path_m.size(); ++i) {
     sum += (path_m[i + 1] - path_m[i]).norm();
+  }
   return sum;
 }
 

@@ -7,7 +7,9 @@
 namespace saflip::sim {
 
 double sorted_quantile(std::span<const double> sorted, double q) {
-  if (sorted.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (sorted.empty()) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(sorted.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));
   const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
@@ -19,15 +21,20 @@ Stats compute_stats(std::span<const double> samples) {
   std::vector<double> v;
   v.reserve(samples.size());
   for (const double s : samples) {
-    if (std::isfinite(s)) v.push_back(s);
+    if (std::isfinite(s)) {
+      v.push_back(s);
+    }
   }
   Stats st;
   st.count = v.size();
-  if (v.empty()) return st;
+  if (v.empty()) {
+    return st;
+  }
   std::sort(v.begin(), v.end());
   double sum = 0.0;
-  for (const double s : v)
+  for (const double s : v) {
     sum += s;
+  }
   st.mean = sum / static_cast<double>(v.size());
   st.min = v.front();
   st.max = v.back();

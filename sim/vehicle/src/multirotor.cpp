@@ -25,7 +25,9 @@ Eigen::Vector3d clamp_norm(const Eigen::Vector3d& v, double max) {
 
 // One exact step of an Ornstein-Uhlenbeck process of stationary std `sigma` and time constant tau.
 double ou_step(double x, double sigma, double tau, double dt, Rng& rng) {
-  if (!(sigma > 0.0)) return 0.0;
+  if (!(sigma > 0.0)) {
+    return 0.0;
+  }
   const double phi = std::exp(-dt / tau);
   return x * phi + sigma * std::sqrt(1.0 - phi * phi) * rng.normal();
 }
@@ -33,10 +35,18 @@ double ou_step(double x, double sigma, double tau, double dt, Rng& rng) {
 }  // namespace
 
 std::string VehicleParams::validate() const {
-  if (!(limits.speed_max_mps > 0.0)) return "speed_max_mps must be > 0";
-  if (!(limits.vertical_speed_max_mps > 0.0)) return "vertical_speed_max_mps must be > 0";
-  if (!(limits.accel_max_mps2 > 0.0)) return "accel_max_mps2 must be > 0";
-  if (!(limits.yaw_rate_max_rps > 0.0)) return "yaw_rate_max_rps must be > 0";
+  if (!(limits.speed_max_mps > 0.0)) {
+    return "speed_max_mps must be > 0";
+  }
+  if (!(limits.vertical_speed_max_mps > 0.0)) {
+    return "vertical_speed_max_mps must be > 0";
+  }
+  if (!(limits.accel_max_mps2 > 0.0)) {
+    return "accel_max_mps2 must be > 0";
+  }
+  if (!(limits.yaw_rate_max_rps > 0.0)) {
+    return "yaw_rate_max_rps must be > 0";
+  }
   if (!(gains.position_per_s > 0.0) || !(gains.velocity_per_s > 0.0) || !(gains.yaw_per_s > 0.0) ||
       !(gains.velocity_integral_per_s2 >= 0.0)) {
     return "tracking gains must be > 0 (integral >= 0)";
@@ -70,15 +80,18 @@ void Multirotor::update_wind(double dt) {
 
 void Multirotor::update_estimate(double dt) {
   const EstimateNoise& n = params_.noise;
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 3; ++i) {
     bias_m_[i] = ou_step(bias_m_[i], n.bias_std_m, n.bias_time_constant_s, dt, noise_rng_);
+  }
   Eigen::Vector3d white(noise_rng_.normal(), noise_rng_.normal(), noise_rng_.normal());
   estimate_.p_map_m = state_.p_map_m + bias_m_ + white * n.position_std_m;
   estimate_.yaw_rad = core::wrap_pi(state_.yaw_rad + n.yaw_std_rad * noise_rng_.normal());
 }
 
 void Multirotor::step(std::int64_t dt_ns) {
-  if (dt_ns <= 0) return;
+  if (dt_ns <= 0) {
+    return;
+  }
   const double dt = static_cast<double>(dt_ns) * 1e-9;
   const VehicleLimits& lim = params_.limits;
   const TrackingGains& k = params_.gains;

@@ -27,13 +27,16 @@ void add_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& paren
     }
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
+      if (face.mNumIndices != 3) {
+        continue;  // points and lines left by triangulation
+      }
       out.add_triangle(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2],
                        SurfaceKind::kUnknown);
     }
   }
-  for (unsigned c = 0; c < node.mNumChildren; ++c)
+  for (unsigned c = 0; c < node.mNumChildren; ++c) {
     add_node(scene, *node.mChildren[c], to_root, opt, out);
+  }
 }
 
 }  // namespace
@@ -74,8 +77,9 @@ bool write_obj(const std::string& path, const TriangleMesh& mesh, std::string& e
                   static_cast<double>(v.z()));
     f << line;
   }
-  for (const auto& t : mesh.triangles)
+  for (const auto& t : mesh.triangles) {
     f << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  }
   f.close();
   if (!f) {
     error = path + ": write failed";

@@ -38,7 +38,9 @@ std::vector<Breakpoint> profile_breakpoints(const PitWallParams& p) {
     u += run;
     const bool last = k + 1 == p.benches;
     b.push_back({u, z + p.bench_height_m, last ? SurfaceKind::kGround : SurfaceKind::kBerm});
-    if (!last) u += p.berm_width_m;
+    if (!last) {
+      u += p.berm_width_m;
+    }
   }
   // The berm end of the last bench is the crest; the last segment is the ground behind it.
   b.push_back({u + p.crest_width_m, p.benches * p.bench_height_m, SurfaceKind::kGround});
@@ -94,8 +96,9 @@ class Roughness {
   }
   [[nodiscard]] double at(double s_m, double z_m) const {
     double sum = 0.0;
-    for (const auto& w : waves_)
+    for (const auto& w : waves_) {
       sum += w.a * std::sin(w.ks * s_m + w.kz * z_m + w.phase);
+    }
     return sum;
   }
 
@@ -110,32 +113,56 @@ class Roughness {
 }  // namespace
 
 std::string validate_pit_wall(const PitWallParams& p) {
-  if (p.benches < 1) return "benches must be >= 1";
-  if (!(p.face_angle_deg > 0.0 && p.face_angle_deg < 90.0)) return "face_angle_deg must be in (0, 90)";
-  if (!(p.bench_height_m > 0.0)) return "bench_height_m must be > 0";
-  if (!(p.berm_width_m >= 0.0)) return "berm_width_m must be >= 0";
-  if (!(p.length_m > 0.0)) return "length_m must be > 0";
-  if (!(p.floor_width_m > 0.0) || !(p.crest_width_m > 0.0)) return "floor_width_m and crest_width_m must be > 0";
-  if (!(p.resolution_m > 0.0)) return "resolution_m must be > 0";
-  if (!(p.roughness_m >= 0.0) || !(p.roughness_wavelength_m > 0.0))
+  if (p.benches < 1) {
+    return "benches must be >= 1";
+  }
+  if (!(p.face_angle_deg > 0.0 && p.face_angle_deg < 90.0)) {
+    return "face_angle_deg must be in (0, 90)";
+  }
+  if (!(p.bench_height_m > 0.0)) {
+    return "bench_height_m must be > 0";
+  }
+  if (!(p.berm_width_m >= 0.0)) {
+    return "berm_width_m must be >= 0";
+  }
+  if (!(p.length_m > 0.0)) {
+    return "length_m must be > 0";
+  }
+  if (!(p.floor_width_m > 0.0) || !(p.crest_width_m > 0.0)) {
+    return "floor_width_m and crest_width_m must be > 0";
+  }
+  if (!(p.resolution_m > 0.0)) {
+    return "resolution_m must be > 0";
+  }
+  if (!(p.roughness_m >= 0.0) || !(p.roughness_wavelength_m > 0.0)) {
     return "roughness must be >= 0 with a wavelength > 0";
-  if (!std::isfinite(p.curvature_per_m)) return "curvature_per_m must be finite";
+  }
+  if (!std::isfinite(p.curvature_per_m)) {
+    return "curvature_per_m must be finite";
+  }
   if (p.curvature_per_m < 0.0 && -1.0 / p.curvature_per_m <= p.floor_width_m) {
     return "a convex wall's radius must exceed floor_width_m";
   }
-  if (std::abs(p.curvature_per_m) * p.length_m > std::numbers::pi) return "the wall may bend at most 180 degrees";
-  if (p.benches > 1000) return "benches must be <= 1000";
+  if (std::abs(p.curvature_per_m) * p.length_m > std::numbers::pi) {
+    return "the wall may bend at most 180 degrees";
+  }
+  if (p.benches > 1000) {
+    return "benches must be <= 1000";
+  }
   const double profile_m = p.floor_width_m + p.crest_width_m +
                            p.benches * (p.berm_width_m + p.bench_height_m / std::sin(p.face_angle_deg * kDegToRad));
   const double vertices = (p.length_m / p.resolution_m + 2.0) * (profile_m / p.resolution_m + 2.0 * p.benches + 2.0);
-  if (!(vertices <= kMaxSceneVertices))
+  if (!(vertices <= kMaxSceneVertices)) {
     return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
+  }
   return {};
 }
 
 double recession_m(const Recession& r, const PitWallParams& p, double s_m, double z_m) {
   const double x = (s_m - r.centre_s_m) / r.half_width_m;
-  if (!(std::abs(x) < 1.0)) return 0.0;
+  if (!(std::abs(x) < 1.0)) {
+    return 0.0;
+  }
   const double w = 0.5 * (1.0 + std::cos(std::numbers::pi * x));
   const double z_top = p.benches * p.bench_height_m;
   const double zf = std::clamp(z_m / z_top, 0.0, 1.0);
@@ -144,7 +171,9 @@ double recession_m(const Recession& r, const PitWallParams& p, double s_m, doubl
 
 Eigen::Vector3d pit_wall_inward(const PitWallParams& p, double s_m) {
   const double k = p.curvature_per_m;
-  if (k == 0.0) return {0.0, 1.0, 0.0};
+  if (k == 0.0) {
+    return {0.0, 1.0, 0.0};
+  }
   const double phi = s_m * k;
   return {std::sin(phi), std::cos(phi), 0.0};
 }
@@ -171,7 +200,9 @@ double pit_face_u(const PitWallParams& p, double z_m) {
 
 TriangleMesh make_pit_wall(const PitWallParams& p, const Recession* recession) {
   TriangleMesh mesh;
-  if (!validate_pit_wall(p).empty()) return mesh;
+  if (!validate_pit_wall(p).empty()) {
+    return mesh;
+  }
   const auto profile = sample_profile(p);
   const int columns = std::max(1, static_cast<int>(std::ceil(p.length_m / p.resolution_m)));
   const Roughness rough(p.roughness_m, p.roughness_wavelength_m, p.seed);
@@ -182,7 +213,9 @@ TriangleMesh make_pit_wall(const PitWallParams& p, const Recession* recession) {
     const Eigen::Vector3d inward = pit_wall_inward(p, s);
     for (const auto& v : profile) {
       double u = v.u_m;
-      if (recession != nullptr && u >= 0.0) u += recession_m(*recession, p, s, v.z_m);
+      if (recession != nullptr && u >= 0.0) {
+        u += recession_m(*recession, p, s, v.z_m);
+      }
       const double d = p.roughness_m > 0.0 ? rough.at(s, v.z_m) : 0.0;
       Eigen::Vector3d x = pit_wall_point(p, s, u, v.z_m);
       // (nu, nz) is the profile normal toward the air in (u, z); d > 0 moves the vertex out of the rock.

@@ -47,12 +47,19 @@ std::string validate_plane_wall(const PlaneWallParams& p) {
   if (!positive(p.width_m) || !positive(p.height_m) || !positive(p.ground_depth_m)) {
     return "width_m, height_m and ground_depth_m must be > 0";
   }
-  if (!positive(p.resolution_m)) return "resolution_m must be > 0";
-  if (!(p.gap_width_m >= 0.0) || !std::isfinite(p.gap_centre_x_m))
+  if (!positive(p.resolution_m)) {
+    return "resolution_m must be > 0";
+  }
+  if (!(p.gap_width_m >= 0.0) || !std::isfinite(p.gap_centre_x_m)) {
     return "gap_width_m must be >= 0 and gap_centre_x_m finite";
-  if (p.gap_width_m >= p.width_m) return "gap_width_m must be smaller than width_m";
+  }
+  if (p.gap_width_m >= p.width_m) {
+    return "gap_width_m must be smaller than width_m";
+  }
   const double v = grid_vertices(p.width_m, p.height_m + p.ground_depth_m, p.resolution_m);
-  if (!(v <= kMaxSceneVertices)) return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
+  if (!(v <= kMaxSceneVertices)) {
+    return "resolution_m is too fine for the wall's size (more than 4 million vertices)";
+  }
   return {};
 }
 
@@ -64,26 +71,33 @@ std::string validate_building(const BuildingParams& p) {
   if (!positive(p.height_m) || !(p.ground_margin_m >= 0.0) || !std::isfinite(p.ground_margin_m)) {
     return "height_m must be > 0 and ground_margin_m >= 0";
   }
-  if (!positive(p.resolution_m)) return "resolution_m must be > 0";
+  if (!positive(p.resolution_m)) {
+    return "resolution_m must be > 0";
+  }
   const double dx = p.x_max_m - p.x_min_m;
   const double dy = p.y_max_m - p.y_min_m;
   const double v =
       grid_vertices(2 * (dx + dy), p.height_m, p.resolution_m) + grid_vertices(dx, dy, p.resolution_m) +
       grid_vertices(dx + 2 * p.ground_margin_m, dy + 2 * p.ground_margin_m, std::max(p.resolution_m, 20.0));
-  if (!(v <= kMaxSceneVertices))
+  if (!(v <= kMaxSceneVertices)) {
     return "resolution_m is too fine for the building's size (more than 4 million vertices)";
+  }
   return {};
 }
 
 TriangleMesh make_plane_wall(const PlaneWallParams& p) {
   TriangleMesh mesh;
-  if (!validate_plane_wall(p).empty()) return mesh;
+  if (!validate_plane_wall(p).empty()) {
+    return mesh;
+  }
   const double x0 = -0.5 * p.width_m;
   const double x1 = 0.5 * p.width_m;
   const Eigen::Vector3d up(0.0, 0.0, p.height_m);
   // Wall segments: facing -y means edge_u = +x, edge_v = +z (x cross z = -y).
   auto add_wall = [&](double xa, double xb) {
-    if (xb - xa <= 0.0) return;
+    if (xb - xa <= 0.0) {
+      return;
+    }
     add_grid(mesh, {xa, 0.0, 0.0}, {xb - xa, 0.0, 0.0}, up, p.resolution_m, SurfaceKind::kFace);
     add_grid(mesh, {xa, -p.ground_depth_m, 0.0}, {xb - xa, 0.0, 0.0}, {0.0, p.ground_depth_m, 0.0}, p.resolution_m,
              SurfaceKind::kGround);
@@ -101,7 +115,9 @@ TriangleMesh make_plane_wall(const PlaneWallParams& p) {
 
 TriangleMesh make_building(const BuildingParams& p) {
   TriangleMesh mesh;
-  if (!validate_building(p).empty()) return mesh;
+  if (!validate_building(p).empty()) {
+    return mesh;
+  }
   const double r = p.resolution_m;
   const Eigen::Vector3d up(0.0, 0.0, p.height_m);
   const double dx = p.x_max_m - p.x_min_m;

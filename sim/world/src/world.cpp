@@ -15,7 +15,9 @@ namespace {
 
 void on_embree_error(void* user, RTCError code, const char* message) {
   auto* text = static_cast<std::string*>(user);
-  if (text->empty()) *text = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+  if (text->empty()) {
+    *text = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+  }
 }
 
 void fill_ray(const Ray& in, RTCRayHit& rh) {
@@ -66,8 +68,12 @@ struct World::Impl {
   std::string embree_error;
 
   ~Impl() {
-    if (scene != nullptr) rtcReleaseScene(scene);
-    if (device != nullptr) rtcReleaseDevice(device);
+    if (scene != nullptr) {
+      rtcReleaseScene(scene);
+    }
+    if (device != nullptr) {
+      rtcReleaseDevice(device);
+    }
   }
 };
 
@@ -108,8 +114,9 @@ std::unique_ptr<World> World::create(TriangleMesh mesh, std::string& error) {
     vb[3 * i + 2] = m.vertices_m[i].z();
   }
   for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-    for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t k = 0; k < 3; ++k) {
       ib[3 * i + k] = m.triangles[i][k];
+    }
   }
   rtcCommitGeometry(geom);
   im.scene = rtcNewScene(im.device);
@@ -122,8 +129,9 @@ std::unique_ptr<World> World::create(TriangleMesh mesh, std::string& error) {
     return nullptr;
   }
   im.normals.resize(m.triangles.size());
-  for (std::size_t i = 0; i < m.triangles.size(); ++i)
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
     im.normals[i] = m.normal(i).cast<float>();
+  }
   return w;
 }
 
@@ -143,7 +151,9 @@ RayHit World::cast(const Ray& ray) const {
 }
 
 bool World::cast_batch(std::span<const Ray> rays, std::span<RayHit> hits) const {
-  if (rays.size() != hits.size()) return false;
+  if (rays.size() != hits.size()) {
+    return false;
+  }
   // Packets of 16 consecutive rays: a scan's consecutive rays fan out from one origin, so a
   // packet traverses the BVH together (SIMD over the rays). Measured faster than both the
   // stream API and single rays (bench BM_WorldCastBatch vs BM_WorldCastSingle).
@@ -189,9 +199,13 @@ bool World::cast_batch(std::span<const Ray> rays, std::span<RayHit> hits) const 
 }
 
 bool World::cast_batch_parallel(std::span<const Ray> rays, std::span<RayHit> hits, unsigned threads) const {
-  if (rays.size() != hits.size()) return false;
+  if (rays.size() != hits.size()) {
+    return false;
+  }
   constexpr std::size_t kMinRaysToSplit = 4096;
-  if (threads <= 1 || rays.size() < kMinRaysToSplit) return cast_batch(rays, hits);
+  if (threads <= 1 || rays.size() < kMinRaysToSplit) {
+    return cast_batch(rays, hits);
+  }
   const std::size_t parts = std::min<std::size_t>(threads, rays.size() / (kMinRaysToSplit / 2));
   // Split on multiples of the packet size so every packet but the last is full.
   const std::size_t per = (rays.size() / parts + 15) / 16 * 16;
@@ -200,22 +214,27 @@ bool World::cast_batch_parallel(std::span<const Ray> rays, std::span<RayHit> hit
   for (std::size_t k = 1; k < parts; ++k) {
     const std::size_t begin = std::min(rays.size(), k * per);
     const std::size_t end = std::min(rays.size(), begin + per);
-    if (begin == end) break;
+    if (begin == end) {
+      break;
+    }
     workers.emplace_back([this, rays, hits, begin, end] {
       cast_batch(rays.subspan(begin, end - begin), hits.subspan(begin, end - begin));
     });
   }
   const std::size_t first = std::min(rays.size(), per);
   cast_batch(rays.first(first), hits.first(first));
-  for (auto& w : workers)
+  for (auto& w : workers) {
     w.join();
+  }
   return true;
 }
 
 bool World::occluded(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double margin_m) const {
   const Eigen::Vector3d d = to - from;
   const double len = d.norm();
-  if (!(len > margin_m)) return false;
+  if (!(len > margin_m)) {
+    return false;
+  }
   const Eigen::Vector3d u = d / len;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -237,7 +256,9 @@ bool World::occluded(const Eigen::Vector3d& from, const Eigen::Vector3d& to, dou
 }
 
 bool World::nearest(const Eigen::Vector3d& p_map_m, double max_distance_m, SurfacePoint& out) const {
-  if (!p_map_m.allFinite() || !(max_distance_m > 0.0)) return false;
+  if (!p_map_m.allFinite() || !(max_distance_m > 0.0)) {
+    return false;
+  }
   NearestQuery q{&mesh_, p_map_m, SurfacePoint{}};
   q.best.distance_m = max_distance_m;
   RTCPointQuery query;
@@ -249,7 +270,9 @@ bool World::nearest(const Eigen::Vector3d& p_map_m, double max_distance_m, Surfa
   RTCPointQueryContext ctx;
   rtcInitPointQueryContext(&ctx);
   rtcPointQuery(impl_->scene, &query, &ctx, nearest_callback, &q);
-  if (q.best.triangle == std::numeric_limits<std::uint32_t>::max()) return false;
+  if (q.best.triangle == std::numeric_limits<std::uint32_t>::max()) {
+    return false;
+  }
   out = q.best;
   return true;
 }

@@ -50,9 +50,15 @@ bool number_array(Ctx& ctx, const json* v, const char* key, std::size_t min_size
 }
 
 double default_n_mm(const std::string& prod_line) {
-  if (prod_line.rfind("OS-0-", 0) == 0) return 27.67;
-  if (prod_line.rfind("OS-1-", 0) == 0) return 15.806;
-  if (prod_line.rfind("OS-2-", 0) == 0) return 13.762;
+  if (prod_line.rfind("OS-0-", 0) == 0) {
+    return 27.67;
+  }
+  if (prod_line.rfind("OS-1-", 0) == 0) {
+    return 15.806;
+  }
+  if (prod_line.rfind("OS-2-", 0) == 0) {
+    return 13.762;
+  }
   return 12.163;
 }
 
