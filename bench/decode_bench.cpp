@@ -26,8 +26,8 @@ const std::vector<std::array<std::uint8_t, v::kPacketBytes>>& vlp16_packets() {
     const v::EncoderConfig cfg{v::Model::kVlp16, v::ReturnMode::kStrongest, 600.0, 0x22};
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> range(0.5F, 100.0F);
-    std::vector<float> r(24 * 16);
-    std::vector<std::uint8_t> in(24 * 16, 40);
+    std::vector<float> r(24 * v::kLasers);
+    std::vector<std::uint8_t> in(24 * v::kLasers, 40);
     for (std::size_t k = 0; k < out.size(); ++k) {
       for (float& x : r) {
         x = rng() % 10 == 0 ? 0.0F : range(rng);
@@ -93,8 +93,8 @@ const std::vector<std::vector<std::uint8_t>>& os1_packets() {
     std::vector<std::vector<std::uint8_t>> out;
     std::mt19937 rng(2);
     std::uniform_real_distribution<float> range(0.5F, 120.0F);
-    std::vector<float> r(16 * 128);
-    std::vector<std::uint8_t> refl(16 * 128, 30);
+    std::vector<float> r(std::size_t{16} * 128);
+    std::vector<std::uint8_t> refl(std::size_t{16} * 128, 30);
     std::vector<o::ColumnInput> cols(16);
     for (std::uint16_t frame = 0; frame < 20; ++frame) {
       for (std::uint32_t first = 0; first < 1024; first += 16) {

@@ -48,7 +48,7 @@ Frame make_frame(const o::SensorInfo& info, std::uint16_t frame_id, std::uint32_
   for (float& r : f.ranges_m) {
     r = rng() % 8 == 0 ? 0.0F : std::round(range(rng) * 1000.0F) / 1000.0F;
   }
-  std::vector<std::uint8_t> refl(16 * n, 77);
+  std::vector<std::uint8_t> refl(std::size_t{16} * n, 77);
   for (std::uint32_t first = 0; first < info.columns_per_frame; first += 16) {
     std::vector<o::ColumnInput> cols(16);
     for (std::uint32_t c = 0; c < 16; ++c) {
@@ -59,7 +59,8 @@ Frame make_frame(const o::SensorInfo& info, std::uint16_t frame_id, std::uint32_
     std::vector<std::uint8_t> pkt(bytes);
     EXPECT_TRUE(o::encode_packet(
         info, order, frame_id, cols,
-        std::span<const float>(f.ranges_m).subspan(static_cast<std::size_t>(first) * n, 16 * n), refl, pkt));
+        std::span<const float>(f.ranges_m).subspan(static_cast<std::size_t>(first) * n, std::size_t{16} * n), refl,
+        pkt));
     f.packets.push_back(std::move(pkt));
   }
   return f;

@@ -35,8 +35,8 @@ std::vector<std::array<std::uint8_t, v::kPacketBytes>> vlp16_stream(std::size_t 
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> range(1.0F, 90.0F);
   std::vector<std::array<std::uint8_t, v::kPacketBytes>> out(count);
-  std::vector<float> r(24 * 16);
-  std::vector<std::uint8_t> in(24 * 16, 9);
+  std::vector<float> r(24 * v::kLasers);
+  std::vector<std::uint8_t> in(24 * v::kLasers, 9);
   for (std::size_t k = 0; k < count; ++k) {
     for (float& x : r) {
       x = range(rng);
@@ -160,8 +160,8 @@ TEST(UdpLidarSource, GivenAnOusterFrameAndImuOnLoopback_WhenPolled_ThenOneComple
   net::UdpSender tx;
   ASSERT_TRUE(tx.open("127.0.0.1", lidar_rx.local_port(), err));
   const o::BeamOrder order = o::beam_order(info);
-  std::vector<float> r(16 * 16, 12.345F);
-  std::vector<std::uint8_t> refl(16 * 16, 1);
+  std::vector<float> r(std::size_t{16} * 16, 12.345F);
+  std::vector<std::uint8_t> refl(std::size_t{16} * 16, 1);
   std::vector<o::ColumnInput> cols(16);
   std::vector<std::uint8_t> pkt(o::packet_format(info.profile, 16).packet_bytes);
   int scans = 0;

@@ -239,7 +239,7 @@ TEST(VelodyneCodec, GivenALostPacket_WhenAssembled_ThenItsColumnsAreInvalidAndCo
       EXPECT_TRUE(std::isnan(scan.xyz_m()[scan.index(r, col)].y()));
     }
   }
-  expect_ranges(scan, std::vector<float>(s.first.begin() + 144 * 16, s.first.end()), 144, 96);
+  expect_ranges(scan, std::vector<float>(s.first.begin() + std::ptrdiff_t{144} * 16, s.first.end()), 144, 96);
 }
 
 TEST(VelodyneCodec, GivenAStoppedRotor_WhenColumnsOutgrowTheBuffer_ThenPartialScansAreEmittedAndCounted) {

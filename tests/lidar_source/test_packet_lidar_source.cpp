@@ -54,8 +54,8 @@ std::vector<std::vector<std::uint8_t>> velodyne_revolutions(double revolutions) 
   const v::EncoderConfig cfg;
   const double step = v::azimuth_step_per_packet_cdeg(cfg);
   const auto packets = static_cast<std::size_t>(std::ceil(revolutions * 36000.0 / step));
-  std::vector<float> ranges(24 * 16);
-  std::vector<std::uint8_t> intensity(24 * 16, 50);
+  std::vector<float> ranges(24 * v::kLasers);
+  std::vector<std::uint8_t> intensity(24 * v::kLasers, 50);
   for (std::size_t c = 0; c < 24; ++c) {
     for (std::size_t r = 0; r < 16; ++r) {
       ranges[c * 16 + r] = 10.0F + 0.1F * static_cast<float>(r);

@@ -79,7 +79,7 @@ TEST(AllocGuard, GivenPreallocatedLoop_WhenGuarded_ThenNoAllocationNoFault) {
 }
 
 TEST(AllocGuard, GivenFreshMappedPages_WhenTouched_ThenMinorFaultsCounted) {
-  constexpr std::size_t kBytes = 64 * 4096;
+  constexpr std::size_t kBytes = std::size_t{64} * 4096;
   void* m = mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   ASSERT_NE(m, MAP_FAILED);
   auto* bytes = static_cast<volatile char*>(m);

@@ -103,7 +103,7 @@ PacketFormat packet_format(Profile profile, std::uint32_t pixels, std::uint32_t 
     f.column_header_bytes = 12;
     f.footer_bytes = 32;
   }
-  f.column_bytes = f.column_header_bytes + 12U * pixels + f.column_footer_bytes;
+  f.column_bytes = f.column_header_bytes + std::size_t{12} * pixels + f.column_footer_bytes;
   f.packet_bytes = f.header_bytes + columns_per_packet * f.column_bytes + f.footer_bytes;
   return f;
 }
@@ -141,7 +141,8 @@ ColumnFields PacketView::column(std::uint32_t c) const {
 }
 
 PixelFields PacketView::pixel(std::uint32_t c, std::uint32_t beam) const {
-  const std::uint8_t* px = p_ + fmt_.header_bytes + c * fmt_.column_bytes + fmt_.column_header_bytes + 12U * beam;
+  const std::uint8_t* px =
+      p_ + fmt_.header_bytes + c * fmt_.column_bytes + fmt_.column_header_bytes + std::size_t{12} * beam;
   PixelFields f;
   f.range_mm = le32(px) & (fmt_.profile == Profile::kLegacy ? kLegacyRangeMask : kRng19RangeMask);
   f.reflectivity = px[4];
@@ -213,7 +214,7 @@ bool encode_packet(const SensorInfo& info, const BeamOrder& order, std::uint16_t
     }
     for (std::uint32_t ring = 0; ring < n; ++ring) {
       const std::uint32_t beam = order.beam_of_ring[ring];
-      std::uint8_t* px = col + fmt.column_header_bytes + 12U * beam;
+      std::uint8_t* px = col + fmt.column_header_bytes + std::size_t{12} * beam;
       const float r = ranges_m[c * n + ring];
       std::uint32_t mm = 0;
       if (r > 0.0F && std::isfinite(r)) {

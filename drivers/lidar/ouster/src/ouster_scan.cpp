@@ -29,8 +29,8 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
     sin_enc_[c] = static_cast<float>(std::sin(th));
   }
   const auto& t = info.lidar_to_sensor_transform;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
+  for (Eigen::Index r = 0; r < 3; ++r) {
+    for (Eigen::Index c = 0; c < 3; ++c) {
       rot_(r, c) = static_cast<float>(t[static_cast<std::size_t>(4 * r + c)]);
     }
     trans_mm_[r] = static_cast<float>(t[static_cast<std::size_t>(4 * r + 3)]);
