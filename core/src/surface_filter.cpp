@@ -15,9 +15,9 @@ struct BlockConstants {
   // The filter runs in the sensor frame: distances and angles do not change under a rigid
   // transform, so the vehicle position, the camera heading and `up` are moved into the sensor
   // frame once per scan instead of moving every point into map. Only kept points are transformed.
-  float x[3];   // vehicle position, sensor frame
-  float h[3];   // horizontal camera heading, sensor frame
-  float up[3];  // map up, sensor frame
+  float x[3]{};   // vehicle position, sensor frame
+  float h[3]{};   // horizontal camera heading, sensor frame
+  float up[3]{};  // map up, sensor frame
   SurfaceFilter f;
 };
 
@@ -146,7 +146,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   }
   k.f = SurfaceFilter::from(filter, view);
 
-  Block b;
+  Block b{};  // zeroed once per scan (1.3 KB), so lanes past a short block's end are defined too
   std::uint32_t finite = 0;
   std::uint32_t kept = 0;
   std::uint32_t out_columns = 0;

@@ -136,9 +136,9 @@ std::unique_ptr<World> World::create(TriangleMesh mesh, std::string& error) {
 }
 
 RayHit World::cast(const Ray& ray) const {
-  RTCIntersectContext ctx;
+  RTCIntersectContext ctx{};
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
+  RTCRayHit rh{};
   fill_ray(ray, rh);
   rtcIntersect1(impl_->scene, &ctx, &rh);
   RayHit out;
@@ -158,10 +158,10 @@ bool World::cast_batch(std::span<const Ray> rays, std::span<RayHit> hits) const 
   // packet traverses the BVH together (SIMD over the rays). Measured faster than both the
   // stream API and single rays (bench BM_WorldCastBatch vs BM_WorldCastSingle).
   constexpr std::size_t kPacket = 16;
-  RTCIntersectContext ctx;
+  RTCIntersectContext ctx{};
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 packet;
+  alignas(64) RTCRayHit16 packet{};
   alignas(64) int valid[kPacket];
   for (std::size_t start = 0; start < rays.size(); start += kPacket) {
     const std::size_t n = std::min(kPacket, rays.size() - start);
@@ -236,9 +236,9 @@ bool World::occluded(const Eigen::Vector3d& from, const Eigen::Vector3d& to, dou
     return false;
   }
   const Eigen::Vector3d u = d / len;
-  RTCIntersectContext ctx;
+  RTCIntersectContext ctx{};
   rtcInitIntersectContext(&ctx);
-  RTCRay ray;
+  RTCRay ray{};
   ray.org_x = static_cast<float>(from.x());
   ray.org_y = static_cast<float>(from.y());
   ray.org_z = static_cast<float>(from.z());
@@ -261,13 +261,13 @@ bool World::nearest(const Eigen::Vector3d& p_map_m, double max_distance_m, Surfa
   }
   NearestQuery q{&mesh_, p_map_m, SurfacePoint{}};
   q.best.distance_m = max_distance_m;
-  RTCPointQuery query;
+  RTCPointQuery query{};
   query.x = static_cast<float>(p_map_m.x());
   query.y = static_cast<float>(p_map_m.y());
   query.z = static_cast<float>(p_map_m.z());
   query.time = 0.0F;
   query.radius = static_cast<float>(std::min(max_distance_m, 1.0e9));
-  RTCPointQueryContext ctx;
+  RTCPointQueryContext ctx{};
   rtcInitPointQueryContext(&ctx);
   rtcPointQuery(impl_->scene, &query, &ctx, nearest_callback, &q);
   if (q.best.triangle == std::numeric_limits<std::uint32_t>::max()) {
