@@ -57,7 +57,7 @@ class PlanCli : public ::testing::Test {
  protected:
   test::TempDir dir;
   std::string wall(const std::string& name, const std::string& bytes) {
-    const std::string f = dir.file(name);
+    std::string f = dir.file(name);
     test::write_bytes(f, bytes);
     return f;
   }

@@ -14,7 +14,7 @@ namespace {
 constexpr double kNorth = std::numbers::pi / 2.0;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::unique_ptr<World> wall_world(TriangleMesh extra = {}) {
+std::unique_ptr<World> wall_world(const TriangleMesh& extra = {}) {
   TriangleMesh m = make_plane_wall(PlaneWallParams{});
   if (extra.triangle_count() > 0) {
     m.append(extra);

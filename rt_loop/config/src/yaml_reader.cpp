@@ -77,7 +77,6 @@ std::string Reader::describe(const YAML::Node& n) {
     case YAML::NodeType::Map:
       return "a map";
     case YAML::NodeType::Null:
-      return "nothing";
     case YAML::NodeType::Undefined:
       return "nothing";
   }

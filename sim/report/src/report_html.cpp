@@ -202,7 +202,12 @@ std::string overlap_view(const ReportData& d) {
 void flatten(const nlohmann::json& j, const std::string& prefix, std::string& rows) {
   if (j.is_object()) {
     for (const auto& [k, v] : j.items()) {
-      flatten(v, prefix.empty() ? k : prefix + "." + k, rows);
+      std::string key = prefix;
+      if (!key.empty()) {
+        key += '.';
+      }
+      key += k;
+      flatten(v, key, rows);
     }
     return;
   }
