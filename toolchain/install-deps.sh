@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # build
-  cmake ninja-build g++ clang-14 libclang-rt-14-dev clang-format-14
+  cmake ninja-build g++ clang-14 libclang-rt-14-dev clang-format-14 clang-tidy-14
   # core and everywhere
   libeigen3-dev
   # host tools: configuration files, command lines, JSON outputs

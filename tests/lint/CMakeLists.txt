@@ -9,3 +9,28 @@ if(SAFLIP_CLANG_FORMAT)
 else()
   message(WARNING "clang-format not found: the format check is not run (toolchain/install-deps.sh installs it)")
 endif()
+
+# The code passes its own .clang-tidy (bugprone, performance and a few others, warnings as errors):
+# clang-tidy over the project's translation units in compile_commands.json. It takes minutes, so a
+# build asks for it with SAFLIP_CLANG_TIDY; SAFLIP_CLANG_TIDY_DIRS picks the top-level folders
+# whose sources it checks. With 2 jobs the whole tree takes 9-12 minutes and core, hal, drivers and
+# rt_loop about 2.5, so the ci preset checks those four (the flight code) and keeps CI short.
+option(SAFLIP_CLANG_TIDY "Add the lint.clang_tidy test (clang-tidy over the project's sources)" OFF)
+set(SAFLIP_CLANG_TIDY_DIRS "core;hal;drivers;rt_loop;sim;tests;bench"
+    CACHE STRING "Top-level folders whose sources lint.clang_tidy checks")
+if(SAFLIP_CLANG_TIDY)
+  find_program(SAFLIP_CLANG_TIDY_EXE NAMES clang-tidy-14 clang-tidy)
+  find_program(SAFLIP_RUN_CLANG_TIDY NAMES run-clang-tidy-14 run-clang-tidy)
+  if(NOT CMAKE_EXPORT_COMPILE_COMMANDS)
+    message(WARNING "CMAKE_EXPORT_COMPILE_COMMANDS is off: the clang-tidy check is not run")
+  elseif(NOT SAFLIP_CLANG_TIDY_EXE OR NOT SAFLIP_RUN_CLANG_TIDY)
+    message(WARNING "clang-tidy not found: the clang-tidy check is not run (toolchain/install-deps.sh installs it)")
+  else()
+    add_test(NAME lint.clang_tidy
+             COMMAND ${CMAKE_COMMAND} -DRUN_CLANG_TIDY=${SAFLIP_RUN_CLANG_TIDY} -DCLANG_TIDY=${SAFLIP_CLANG_TIDY_EXE}
+                     -DROOT=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR} "-DDIRS=${SAFLIP_CLANG_TIDY_DIRS}"
+                     -DJOBS=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/clang_tidy_check.cmake)
+    # Two clang-tidy processes: ctest counts both against its -j, so nothing else runs beside them.
+    set_tests_properties(lint.clang_tidy PROPERTIES LABELS lint TIMEOUT 2400 PROCESSORS 2)
+  endif()
+endif()
