@@ -83,6 +83,7 @@ void Mission::reset() {
   return_direct_ = false;
   sweep_ = Sweep::kNone;
   directions_ = Signs{0, 0};
+  sweep_h_ = 0;
   horizon_.size = 0;
   out_.state = MissionState::kIdle;
   out_.has_reference = false;
@@ -191,6 +192,7 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   rule.vertical_phase = sweep_ == Sweep::kVertical;
   rule.h_direction = directions_.h;
   rule.v_direction = directions_.v;
+  rule.sweep_h = sweep_h_;
   return rule;
 }
 
@@ -199,6 +201,7 @@ void Mission::publish_horizon(std::int64_t t_ns) {
   note_sweep(taken, t_ns);
   if (taken.h != 0) {
     directions_.h = taken.h;
+    sweep_h_ = taken.h;
   } else if (taken.v != 0) {
     directions_.v = taken.v;
   }

@@ -45,7 +45,7 @@ Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& nu_x, const Eigen::Vector
 // or the chord is degenerate or points away from the face.
 Eigen::Vector2d span_normal(const NearestSource& surface, const Eigen::Vector3d& x, const Eigen::Vector3d& to_nearest,
                             double span_m) {
-  const Eigen::Vector2d direct(to_nearest.x(), to_nearest.y());
+  Eigen::Vector2d direct(to_nearest.x(), to_nearest.y());  // not const: returned by move
   if (!(span_m > 0.0)) {
     return direct;
   }
@@ -152,7 +152,8 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
   out.reached = (abs_h <= radius_h && abs_v <= radius_v) || (out.signs.h == 0 && out.signs.v == 0);
   const double depth_m = frame.nu_x.dot(to_target) - frame.d_m;
   if (rule.max_landmark_depth_m > 0.0 && depth_m > rule.max_landmark_depth_m) {
-    out.signs = Signs{out.offset_h_m < 0.0 ? -1 : 1, 0};
+    const bool at_the_corner_line = std::abs(out.offset_h_m) <= d_hov_m / 2.0 && rule.sweep_h != 0;
+    out.signs = Signs{at_the_corner_line ? clamp_sign(rule.sweep_h) : (out.offset_h_m < 0.0 ? -1 : 1), 0};
     out.reached = false;
   }
   return out;

@@ -131,6 +131,8 @@ TEST(SignRuleAfter, GivenTheSignsOfAStep_WhenAdvancing_ThenDirectionsAndPhaseFol
   EXPECT_EQ(v.h_direction, -1);  // kept: the horizontal history still applies
   EXPECT_EQ(v.v_direction, 1);
   EXPECT_TRUE(v.vertical_phase);
+  EXPECT_EQ(h.sweep_h, -1);
+  EXPECT_EQ(v.sweep_h, -1);  // a vertical step is not a sweep
   const SignRule still = v.after(Signs{0, 0});
   EXPECT_EQ(still.v_direction, 1);
   EXPECT_TRUE(still.vertical_phase);

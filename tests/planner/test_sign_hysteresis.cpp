@@ -63,6 +63,22 @@ TEST(LandmarkDepth, GivenLandmarkFarBehindTheFaceInView_WhenTangentiallyAligned_
   EXPECT_EQ(d.signs.v, 0);
 }
 
+TEST(LandmarkDepth, GivenLandmarkRoundTheCornerAtTheCornerLine_WhenDeciding_ThenTheSweepCarriesOnTheWayItCame) {
+  // W lies 0.5 m to the -nu_y side (s_h = -1) of the corner line, but the sweep came with s_h = +1:
+  // within half a step the side is noise (nu_x jitter), so the sweep goes on round the corner.
+  SignRule rule = SignRule::toward({0.5, 50.0, 0.0}, 0.0);
+  rule.max_landmark_depth_m = 20.0;
+  const auto fresh = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_EQ(fresh.signs.h, -1);  // no sweep yet: the side the offset is on
+  rule.sweep_h = 1;
+  const auto d = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_EQ(d.signs.h, 1);
+  EXPECT_FALSE(d.reached);
+  rule.target_map_m = {4.0, 50.0, 0.0};  // beyond half a step: its side is clear, go there
+  const auto far = saflip::core::decide_signs(rule, Eigen::Vector3d::Zero(), wall_frame(), 5.5, 3.3);
+  EXPECT_EQ(far.signs.h, -1);
+}
+
 TEST(LandmarkDepth, GivenLandmarkOnARecededFace_WhenAligned_ThenReached) {
   // The face receded 8 m behind where W was drawn: W lies in front of the surface seen.
   SignRule rule = SignRule::toward({-0.5, 12.0, 0.0}, 0.0);

@@ -135,6 +135,7 @@ class Mission {
   bool return_direct_ = false;
   Sweep sweep_ = Sweep::kNone;
   Signs directions_{};  // of the last steps taken toward the current target (SignRule::h_direction)
+  int sweep_h_ = 0;     // of the mission's last horizontal step (SignRule::sweep_h)
   Horizon horizon_{};
   MissionOutput out_{};
   EventBuffer events_{};

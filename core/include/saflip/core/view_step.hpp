@@ -88,18 +88,24 @@ struct SignRule {
   // minute and a half at the end of a row, on the curved face and at the bench crests.
   int h_direction = 0;
   int v_direction = 0;
+  // The sign of the last horizontal step of the mission, toward any target (0 = none yet). A
+  // landmark round a corner lies within half a step of the corner line tangentially, where the
+  // side its offset is on flips with every jitter of nu_x: there the sweep carries on the way it
+  // came (the simulated building corner stepped back and forth twice before turning without it).
+  int sweep_h = 0;
 
   static SignRule fixed_signs(int s_h, int s_v) {
-    return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0};
+    return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0};
   }
   static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
-    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0, 0, 0};
+    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0, 0, 0, 0};
   }
   /// This rule after a step with signs `taken`: the directions and the phase it leaves behind.
   [[nodiscard]] SignRule after(const Signs& taken) const {
     SignRule next = *this;
     if (taken.h != 0) {
       next.h_direction = taken.h;
+      next.sweep_h = taken.h;
       next.vertical_phase = false;
     } else if (taken.v != 0) {
       next.v_direction = taken.v;
