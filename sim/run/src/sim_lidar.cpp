@@ -43,6 +43,13 @@ SimVelodyne::SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDa
           Eigen::Vector3d(std::cos(w) * std::cos(az), -std::cos(w) * std::sin(az), std::sin(w)).cast<float>();
     }
   }
+  for (std::size_t r = 0; r < v::kLasers; ++r) {
+    for (std::size_t c = 0; c < kColumns; ++c) {
+      const std::size_t slot = r * kColumns + c;
+      cast_order_[slot] = static_cast<std::uint16_t>(c * v::kLasers + r);
+      cast_slot_[c * v::kLasers + r] = static_cast<std::uint16_t>(slot);
+    }
+  }
   intensity_.fill(60);
   pending_.reserve(cfg_.max_batch_packets);
   rays_.resize(static_cast<std::size_t>(cfg_.max_batch_packets) * kRays);
@@ -81,19 +88,17 @@ void SimVelodyne::advance(std::span<const TimedViewPose> track) {
 
 void SimVelodyne::queue_packet(std::int64_t t_ns, const core::Transform& T_map_sensor) {
   // The head's azimuth at the packet's first firing turns every beam about the sensor's z axis
-  // (clockwise, hence -azimuth), then the sensor's pose takes it to map.
+  // (clockwise, hence -azimuth), then the sensor's pose takes it to map. The rays themselves are
+  // made in the packet's task, in parallel.
   const double az0 = azimuth_cdeg_ * kRadPerCdeg;
-  const Eigen::Matrix3f R =
-      (T_map_sensor.linear() * Eigen::AngleAxisd(-az0, Eigen::Vector3d::UnitZ()).matrix()).cast<float>();
-  const Eigen::Vector3f origin = T_map_sensor.translation().cast<float>();
-  Ray* out = rays_.data() + pending_.size() * kRays;
-  for (std::size_t i = 0; i < kRays; ++i) {
-    out[i].origin_m = origin;
-    out[i].direction = R * beam_sensor_[i];
-    out[i].t_min = 0.3F;
-    out[i].t_max = static_cast<float>(cfg_.max_range_m);
-  }
-  pending_.push_back(PendingPacket{t_ns, azimuth_cdeg_, timestamp_us_, queued_++});
+  PendingPacket p;
+  p.t_ns = t_ns;
+  p.azimuth_cdeg = azimuth_cdeg_;
+  p.timestamp_us = timestamp_us_;
+  p.number = queued_++;
+  p.R_map_beams = (T_map_sensor.linear() * Eigen::AngleAxisd(-az0, Eigen::Vector3d::UnitZ()).matrix()).cast<float>();
+  p.origin_map_m = T_map_sensor.translation().cast<float>();
+  pending_.push_back(p);
   azimuth_cdeg_ = std::fmod(azimuth_cdeg_ + azimuth_step_cdeg_, 36000.0);
   timestamp_us_ += period_ns_ / 1000.0;
 }
@@ -102,14 +107,23 @@ void SimVelodyne::make_packets(void* self, std::size_t begin, std::size_t end) {
   auto& me = *static_cast<SimVelodyne*>(self);
   std::array<float, kRays> ranges_m{};
   for (std::size_t k = begin; k < end; ++k) {
-    const std::span<const Ray> rays(me.rays_.data() + k * kRays, kRays);
-    const std::span<RayHit> hits(me.hits_.data() + k * kRays, kRays);
-    me.world_.cast_batch(rays, hits);
     const PendingPacket& p = me.pending_[k];
+    Ray* rays = me.rays_.data() + k * kRays;
+    // Cast laser by laser (slot j holds beam cast_order_[j]): Embree traces 16 consecutive rays
+    // together, and 16 firings of one laser 0.2 deg apart stay far more coherent than one
+    // firing's 16 lasers fanned over 30 deg.
+    for (std::size_t j = 0; j < kRays; ++j) {
+      rays[j].origin_m = p.origin_map_m;
+      rays[j].direction = p.R_map_beams * me.beam_sensor_[me.cast_order_[j]];
+      rays[j].t_min = 0.3F;
+      rays[j].t_max = static_cast<float>(me.cfg_.max_range_m);
+    }
+    const std::span<RayHit> hits(me.hits_.data() + k * kRays, kRays);
+    me.world_.cast_batch(std::span<const Ray>(rays, kRays), hits);
     Rng noise(me.cfg_.seed ^ (0x9E3779B97F4A7C15ULL * (p.number + 1)));
     for (std::size_t i = 0; i < kRays; ++i) {
-      ranges_m[i] =
-          hits[i].hit() ? hits[i].distance + static_cast<float>(me.cfg_.range_noise_m * noise.normal()) : 0.0F;
+      const RayHit& h = hits[me.cast_slot_[i]];
+      ranges_m[i] = h.hit() ? h.distance + static_cast<float>(me.cfg_.range_noise_m * noise.normal()) : 0.0F;
     }
     const auto ts_us = static_cast<std::uint32_t>(std::fmod(p.timestamp_us, 3'600'000'000.0));
     v::encode_ranges(me.cfg_.encoder, ts_us, p.azimuth_cdeg, ranges_m, me.intensity_, {}, {}, me.bytes_[k]);

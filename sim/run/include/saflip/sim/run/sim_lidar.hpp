@@ -69,7 +69,9 @@ class SimVelodyne {
     std::int64_t t_ns = 0;
     double azimuth_cdeg = 0.0;
     double timestamp_us = 0.0;
-    std::uint64_t number = 0;  // packets queued before this one: seeds its noise
+    std::uint64_t number = 0;                                   // packets queued before this one: seeds its noise
+    Eigen::Matrix3f R_map_beams = Eigen::Matrix3f::Identity();  // sensor pose x head azimuth
+    Eigen::Vector3f origin_map_m = Eigen::Vector3f::Zero();
   };
 
   void queue_packet(std::int64_t t_ns, const core::Transform& T_map_sensor);
@@ -89,8 +91,10 @@ class SimVelodyne {
   // Beam c * 16 + r of a packet, in the sensor frame, for a packet starting at azimuth 0: the
   // laser's elevation and the azimuth the head has turned by its firing time.
   std::array<Eigen::Vector3f, kRays> beam_sensor_{};
-  std::vector<PendingPacket> pending_;  // capacity max_batch_packets
-  std::vector<Ray> rays_;               // kRays per pending packet
+  std::array<std::uint16_t, kRays> cast_order_{};  // cast slot -> beam (laser-major order)
+  std::array<std::uint16_t, kRays> cast_slot_{};   // beam -> cast slot
+  std::vector<PendingPacket> pending_;             // capacity max_batch_packets
+  std::vector<Ray> rays_;                          // kRays per pending packet
   std::vector<RayHit> hits_;
   std::vector<std::array<std::uint8_t, drivers::velodyne::kPacketBytes>> bytes_;  // one per pending packet
   std::array<std::uint8_t, kRays> intensity_{};
