@@ -54,8 +54,10 @@ inline void filter_block_body(Block& b, std::uint32_t n, const BlockConstants& k
 }
 
 // The same loop compiled twice: for the baseline x86-64 (SSE2) and for AVX2, picked at run time
-// (the NUC has AVX2; the build targets the baseline). Without contraction (-std=c++20 keeps
-// -ffp-contract=off) both give identical results.
+// (the NUC has AVX2; the build targets the baseline). Neither copy may fuse a multiply-add:
+// target("avx2") does not enable FMA, and without FMA neither GCC (-std=c++20 sets
+// -ffp-contract=off) nor clang (-ffp-contract=on contracts only into FMA instructions) can, so
+// both give identical results. Adding "fma" to the target would break that.
 void filter_block_generic(Block& b, std::uint32_t n, const BlockConstants& k) {
   filter_block_body(b, n, k);
 }
