@@ -9,6 +9,7 @@
 namespace saflip::config {
 namespace {
 
+using detail::catching_yaml_errors;
 using detail::Range;
 using detail::Reader;
 
@@ -198,22 +199,18 @@ bool parse(const std::string& text, const std::string& name, bool waypoints_requ
            std::string& error) {
   Reader r(name);
   MissionFile parsed;
-  try {
+  const bool ok = catching_yaml_errors(name, error, [&] {
     const YAML::Node root = YAML::Load(text);
     if (!read_all(r, root, waypoints_required, parsed)) {
       error = r.error();
       return false;
     }
-  } catch (const YAML::ParserException& e) {
-    error = name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-            ": not valid YAML: " + e.msg;
-    return false;
-  } catch (const YAML::Exception& e) {
-    error = name + ": " + e.what();
-    return false;
+    return true;
+  });
+  if (ok) {
+    out = parsed;
   }
-  out = parsed;
-  return true;
+  return ok;
 }
 
 bool read_file(const std::string& path, std::string& text, std::string& error) {

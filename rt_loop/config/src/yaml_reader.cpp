@@ -30,6 +30,11 @@ bool decode_double(const YAML::Node& n, double& out) {
 
 }  // namespace
 
+std::string yaml_syntax_message(const std::string& file, const YAML::ParserException& e) {
+  return file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+         ": not valid YAML: " + e.msg;
+}
+
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) {
     return false;

@@ -10,6 +10,7 @@
 namespace saflip::sim {
 namespace {
 
+using config::detail::catching_yaml_errors;
 using config::detail::Range;
 using config::detail::Reader;
 
@@ -352,7 +353,7 @@ bool parse_sim_mission(const std::string& yaml_text, const std::string& name, co
   Reader r(name);
   SimMission m;
   m.source = name;
-  try {
+  const bool read_ok = catching_yaml_errors(name, error, [&] {
     const YAML::Node root = YAML::Load(yaml_text);
     if (!root.IsMap()) {
       error = name + ": expected a mission document (a map of sections), got " + Reader::describe(root);
@@ -374,18 +375,13 @@ bool parse_sim_mission(const std::string& yaml_text, const std::string& name, co
     }
     if (!ok) {
       error = r.error();
-      return false;
     }
-  } catch (const YAML::ParserException& e) {
-    error = name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-            ": not valid YAML: " + e.msg;
-    return false;
-  } catch (const YAML::Exception& e) {
-    error = name + ": " + e.what();
-    return false;
+    return ok;
+  });
+  if (read_ok) {
+    out = std::move(m);
   }
-  out = std::move(m);
-  return true;
+  return read_ok;
 }
 
 bool load_sim_mission(const std::string& path, SimMission& out, std::string& error) {

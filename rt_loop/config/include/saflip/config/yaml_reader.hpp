@@ -58,4 +58,20 @@ class Reader {
   std::string error_;
 };
 
+/// Runs `read` (a loader that records its own errors and returns false) and turns what yaml-cpp
+/// throws into a message naming `file`: a syntax error with its line and column, anything else as
+/// yaml-cpp words it. Host code.
+std::string yaml_syntax_message(const std::string& file, const YAML::ParserException& e);
+template <typename Read>
+bool catching_yaml_errors(const std::string& file, std::string& error, Read&& read) {
+  try {
+    return read();
+  } catch (const YAML::ParserException& e) {
+    error = yaml_syntax_message(file, e);
+  } catch (const YAML::Exception& e) {
+    error = file + ": " + e.what();
+  }
+  return false;
+}
+
 }  // namespace saflip::config::detail
