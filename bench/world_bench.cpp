@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "saflip/sim/scoring/ground_truth.hpp"
-#include "saflip/sim/world/cast_pool.hpp"
 #include "saflip/sim/world/scenes.hpp"
 #include "saflip/sim/world/world.hpp"
 
@@ -67,21 +66,6 @@ void BM_WorldCastBatchParallel(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(rays.size()));
 }
 BENCHMARK(BM_WorldCastBatchParallel)->Args({65536, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-
-// The simulated LiDAR's batch between two 50 Hz cycles (15 packets of 384 rays) on a pool whose
-// threads are started once, against the same batch on the caller alone (threads = 1).
-void BM_WorldCastPool(benchmark::State& state) {
-  const World& w = pit_world();
-  const auto rays = scan_rays(64, static_cast<std::uint32_t>(state.range(0)) / 64);
-  std::vector<saflip::sim::RayHit> hits(rays.size());
-  saflip::sim::CastPool pool(w, static_cast<unsigned>(state.range(1)));
-  for (auto _ : state) {
-    pool.cast(rays, hits);
-    benchmark::DoNotOptimize(hits.data());
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(rays.size()));
-}
-BENCHMARK(BM_WorldCastPool)->Args({5760, 1})->Args({5760, 2})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_WorldCastSingle(benchmark::State& state) {
   const World& w = pit_world();

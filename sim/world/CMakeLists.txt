@@ -12,6 +12,5 @@ saflip_add_library(NAME saflip_sim_world
     src/mesh_io.cpp
     src/closest_point.cpp
     src/world.cpp
-    src/cast_pool.cpp
-  DEPENDS Eigen3::Eigen saflip_sim_common  # cast_pool.hpp holds a WorkerPool
-  PRIVATE_DEPENDS embree assimp::assimp Threads::Threads)
+  DEPENDS Eigen3::Eigen
+  PRIVATE_DEPENDS saflip_sim_common embree assimp::assimp Threads::Threads)

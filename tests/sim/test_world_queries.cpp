@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "saflip/sim/common/random.hpp"
-#include "saflip/sim/world/cast_pool.hpp"
+#include "saflip/sim/common/worker_pool.hpp"
 #include "saflip/sim/world/scenes.hpp"
 #include "saflip/sim/world/world.hpp"
 #include "saflip/test/alloc_guard.hpp"
@@ -74,35 +74,71 @@ TEST(WorldQueries, GivenABatchSplitOverThreadsThenTheHitsEqualTheSingleThreadedB
   EXPECT_FALSE(w->cast_batch_parallel(rays, short_hits, 2));
 }
 
-TEST(CastPool, GivenBatchesLargeAndSmallWhenCastOnThePoolThenTheHitsEqualTheSingleThreadedBatch) {
-  const auto w = pit_world();
-  saflip::sim::CastPool pool(*w, 3);
+// WorkerPool (sim/common), as the simulated LiDAR uses it: shares of whole grains, each item once.
+TEST(WorkerPool, GivenRangesOfEverySizeWhenRunThenEachItemIsDoneOnceInWholeGrains) {
+  saflip::sim::WorkerPool pool(3);
   EXPECT_EQ(pool.threads(), 3U);
-  for (const std::uint32_t n : {5'779U, 100U, 10'007U}) {  // split, on the caller alone, split again
-    const auto rays = scan_rays(n, 1);
-    std::vector<RayHit> one(rays.size()), pooled(rays.size());
-    ASSERT_TRUE(w->cast_batch(rays, one));
-    ASSERT_TRUE(pool.cast(rays, pooled));
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-      ASSERT_EQ(one[i].distance, pooled[i].distance) << n << " " << i;
-      ASSERT_EQ(one[i].triangle, pooled[i].triangle) << n << " " << i;
+  struct Seen {
+    std::vector<int> count;
+    std::size_t grain;
+    bool whole_grains = true;
+  };
+  for (const std::size_t items : {0U, 1U, 15U, 16U, 17U, 100U, 1001U}) {
+    for (const std::size_t grain : {1U, 16U}) {
+      Seen seen{std::vector<int>(items, 0), grain};
+      pool.run(
+          items, grain,
+          [](void* ctx, std::size_t begin, std::size_t end) {
+            auto& s = *static_cast<Seen*>(ctx);
+            s.whole_grains = s.whole_grains && (begin % s.grain == 0) && (end % s.grain == 0 || end == s.count.size());
+            for (std::size_t i = begin; i < end; ++i) {
+              ++s.count[i];  // shares are disjoint: no two threads touch one item
+            }
+          },
+          &seen);
+      EXPECT_TRUE(seen.whole_grains) << items << " " << grain;
+      for (std::size_t i = 0; i < items; ++i) {
+        ASSERT_EQ(seen.count[i], 1) << items << " " << grain << " " << i;
+      }
     }
   }
-  const auto rays = scan_rays(2048, 1);
-  std::vector<RayHit> short_hits(rays.size() - 1);
-  EXPECT_FALSE(pool.cast(rays, short_hits));
 }
 
-TEST(CastPool, GivenAStartedPoolWhenCastingThenTheCallerAllocatesNothing) {
+struct PooledCast {
+  const World* world;
+  std::span<const Ray> rays;
+  std::span<RayHit> hits;
+};
+
+void cast_share(void* ctx, std::size_t begin, std::size_t end) {
+  const auto& c = *static_cast<const PooledCast*>(ctx);
+  c.world->cast_batch(c.rays.subspan(begin, end - begin), c.hits.subspan(begin, end - begin));
+}
+
+TEST(WorkerPool, GivenARayBatchSplitInPacketsWhenCastOnThePoolThenTheHitsEqualTheSingleThreadedBatch) {
   const auto w = pit_world();
-  saflip::sim::CastPool pool(*w, 2);
+  saflip::sim::WorkerPool pool(3);
+  const auto rays = scan_rays(5'779, 1);
+  std::vector<RayHit> one(rays.size()), pooled(rays.size());
+  ASSERT_TRUE(w->cast_batch(rays, one));
+  PooledCast c{w.get(), rays, pooled};
+  pool.run(rays.size(), 16, &cast_share, &c);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(one[i].distance, pooled[i].distance) << i;
+    ASSERT_EQ(one[i].triangle, pooled[i].triangle) << i;
+  }
+}
+
+TEST(WorkerPool, GivenAStartedPoolWhenRunThenTheCallerAllocatesNothing) {
+  const auto w = pit_world();
+  saflip::sim::WorkerPool pool(2);
   const auto rays = scan_rays(4096, 1);
   std::vector<RayHit> hits(rays.size());
-  ASSERT_TRUE(pool.cast(rays, hits));  // warm-up: first touch of Embree's per-thread state
+  PooledCast c{w.get(), rays, hits};
+  pool.run(rays.size(), 16, &cast_share, &c);  // warm-up: first touch of Embree's per-thread state
   saflip::test::AllocGuard guard;
-  const bool ok = pool.cast(rays, hits);
+  pool.run(rays.size(), 16, &cast_share, &c);
   const saflip::test::AllocStats stats = guard.stop();
-  EXPECT_TRUE(ok);
   EXPECT_EQ(stats.allocations, 0U);
 }
 
