@@ -64,22 +64,22 @@ TEST(SimDevices, GivenVelodyneFacingAWall_WhenPacketsDecoded_ThenRangesMatchTheW
   EXPECT_GT(on_wall, 1000U);
 }
 
-// Every packet, as bytes with its time, that `fly` makes the LiDAR send.
-std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>> packets_of(
-    const saflip::sim::World& world, unsigned threads,
-    void (*fly)(saflip::sim::SimVelodyne& lidar, saflip::sim::MemoryDatagramLink& link,
-                std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>>& out)) {
+// Packets as their times and bytes.
+using Packets = std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>>;
+
+// Every packet that `fly` makes the LiDAR send.
+Packets packets_of(const saflip::sim::World& world, unsigned threads,
+                   void (*fly)(saflip::sim::SimVelodyne& lidar, saflip::sim::MemoryDatagramLink& link, Packets& out)) {
   saflip::sim::MemoryDatagramLink link(4096, 1206, 64);
   saflip::sim::SimLidarConfig cfg;
   cfg.cast_threads = threads;
   saflip::sim::SimVelodyne lidar(world, cfg, link, 0);
-  std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>> out;
+  Packets out;
   fly(lidar, link, out);
   return out;
 }
 
-void drain(saflip::sim::MemoryDatagramLink& link,
-           std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>>& out) {
+void drain(saflip::sim::MemoryDatagramLink& link, Packets& out) {
   for (int n = link.receive(); n > 0; n = link.receive()) {
     for (int i = 0; i < n; ++i) {
       const saflip::hal::Datagram d = link.datagram(static_cast<std::size_t>(i));

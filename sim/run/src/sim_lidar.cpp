@@ -29,7 +29,10 @@ SimVelodyne::SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDa
   const v::ModelInfo& info = v::model_info(cfg.encoder.model);
   const auto& laser_of_ring = v::laser_of_ring(cfg.encoder.model);
   // Each laser fires at its own time (block, sequence, laser offsets): its beam points where the
-  // head has turned by then, which is the azimuth the decoder interpolates for that point.
+  // head has turned by then, which is the azimuth the decoder interpolates for that point. Beams
+  // are cast laser by laser (beam c * 16 + r in slot r * 24 + c): Embree traces 16 consecutive rays
+  // together, and 16 firings of one laser 0.2 deg apart stay far more coherent than one firing's
+  // 16 lasers fanned over 30 deg.
   const double cdeg_per_ns = azimuth_step_cdeg_ / period_ns_;
   for (std::size_t c = 0; c < kColumns; ++c) {
     const auto block = static_cast<std::uint32_t>(c / 2);
@@ -38,22 +41,15 @@ SimVelodyne::SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDa
       const double w = info.vertical_deg[laser_of_ring[r]] * std::numbers::pi / 180.0;
       const double az =
           cdeg_per_ns * static_cast<double>(v::firing_offset_ns(block, seq, laser_of_ring[r])) * kRadPerCdeg;
-      // REP-103 sensor frame, azimuth clockwise seen from above (DESIGN 5).
-      beam_sensor_[c * v::kLasers + r] =
-          Eigen::Vector3d(std::cos(w) * std::cos(az), -std::cos(w) * std::sin(az), std::sin(w)).cast<float>();
-    }
-  }
-  for (std::size_t r = 0; r < v::kLasers; ++r) {
-    for (std::size_t c = 0; c < kColumns; ++c) {
       const std::size_t slot = r * kColumns + c;
-      cast_order_[slot] = static_cast<std::uint16_t>(c * v::kLasers + r);
+      // REP-103 sensor frame, azimuth clockwise seen from above (DESIGN 5).
+      beam_cast_[slot] =
+          Eigen::Vector3d(std::cos(w) * std::cos(az), -std::cos(w) * std::sin(az), std::sin(w)).cast<float>();
       cast_slot_[c * v::kLasers + r] = static_cast<std::uint16_t>(slot);
     }
   }
   intensity_.fill(60);
   pending_.reserve(cfg_.max_batch_packets);
-  rays_.resize(static_cast<std::size_t>(cfg_.max_batch_packets) * kRays);
-  hits_.resize(rays_.size());
   bytes_.resize(cfg_.max_batch_packets);
 }
 
@@ -105,21 +101,18 @@ void SimVelodyne::queue_packet(std::int64_t t_ns, const core::Transform& T_map_s
 
 void SimVelodyne::make_packets(void* self, std::size_t begin, std::size_t end) {
   auto& me = *static_cast<SimVelodyne*>(self);
+  std::array<Ray, kRays> rays;  // on this thread's stack: 12 KB
+  std::array<RayHit, kRays> hits;
   std::array<float, kRays> ranges_m{};
   for (std::size_t k = begin; k < end; ++k) {
     const PendingPacket& p = me.pending_[k];
-    Ray* rays = me.rays_.data() + k * kRays;
-    // Cast laser by laser (slot j holds beam cast_order_[j]): Embree traces 16 consecutive rays
-    // together, and 16 firings of one laser 0.2 deg apart stay far more coherent than one
-    // firing's 16 lasers fanned over 30 deg.
     for (std::size_t j = 0; j < kRays; ++j) {
       rays[j].origin_m = p.origin_map_m;
-      rays[j].direction = p.R_map_beams * me.beam_sensor_[me.cast_order_[j]];
+      rays[j].direction = p.R_map_beams * me.beam_cast_[j];
       rays[j].t_min = 0.3F;
       rays[j].t_max = static_cast<float>(me.cfg_.max_range_m);
     }
-    const std::span<RayHit> hits(me.hits_.data() + k * kRays, kRays);
-    me.world_.cast_batch(std::span<const Ray>(rays, kRays), hits);
+    me.world_.cast_batch(rays, hits);
     Rng noise(me.cfg_.seed ^ (0x9E3779B97F4A7C15ULL * (p.number + 1)));
     for (std::size_t i = 0; i < kRays; ++i) {
       const RayHit& h = hits[me.cast_slot_[i]];

@@ -49,7 +49,7 @@ struct TimedViewPose {
 
 class SimVelodyne {
  public:
-  /// Allocates the ray buffers for max_batch_packets and starts the pool's threads.
+  /// Allocates the packet buffers for max_batch_packets and starts the pool's threads.
   SimVelodyne(const World& world, const SimLidarConfig& cfg, MemoryDatagramLink& link, std::int64_t t0_ns);
 
   /// Emits, in time order, every packet whose time falls in (track.front().t_ns,
@@ -88,14 +88,12 @@ class SimVelodyne {
   double azimuth_cdeg_ = 0.0;
   double azimuth_step_cdeg_;
   double timestamp_us_ = 0.0;
-  // Beam c * 16 + r of a packet, in the sensor frame, for a packet starting at azimuth 0: the
-  // laser's elevation and the azimuth the head has turned by its firing time.
-  std::array<Eigen::Vector3f, kRays> beam_sensor_{};
-  std::array<std::uint16_t, kRays> cast_order_{};  // cast slot -> beam (laser-major order)
-  std::array<std::uint16_t, kRays> cast_slot_{};   // beam -> cast slot
-  std::vector<PendingPacket> pending_;             // capacity max_batch_packets
-  std::vector<Ray> rays_;                          // kRays per pending packet
-  std::vector<RayHit> hits_;
+  // Each beam's direction in the sensor frame for a packet starting at azimuth 0 (the laser's
+  // elevation and the azimuth the head has turned by its firing time), in casting order; and
+  // where beam c * 16 + r sits in that order.
+  std::array<Eigen::Vector3f, kRays> beam_cast_{};
+  std::array<std::uint16_t, kRays> cast_slot_{};
+  std::vector<PendingPacket> pending_;                                            // capacity max_batch_packets
   std::vector<std::array<std::uint8_t, drivers::velodyne::kPacketBytes>> bytes_;  // one per pending packet
   std::array<std::uint8_t, kRays> intensity_{};
   std::uint64_t queued_ = 0;
