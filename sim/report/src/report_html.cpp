@@ -42,17 +42,16 @@ std::string capture_title(std::size_t i, const ReportCapture& c) {
   auto opt = [](const std::optional<double>& v, const char* unit) {
     return v ? num(*v, 3) + unit : std::string("n/a");
   };
-  auto metres = [](double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f", v);
-    return std::string(buf);
-  };
   const Eigen::Vector3d& p = c.pose.p_map_m;
-  std::string out = "capture " + std::to_string(i) + " at t = " + num(c.t_s) + " s, (" + metres(p.x()) + ", " +
-                    metres(p.y()) + ", " + metres(p.z()) + ") m, true viewing distance " + opt(c.d_true_m, " m") +
-                    " (error " + opt(c.viewing_distance_error_m, " m") + ")";
+  char where[96];
+  std::snprintf(where, sizeof where, " s, (%.1f, %.1f, %.1f) m", p.x(), p.y(), p.z());
+  std::string out = "capture " + std::to_string(i) + " at t = " + num(c.t_s);
+  out += where;
+  out += ", true viewing distance " + opt(c.d_true_m, " m");
+  out += " (error " + opt(c.viewing_distance_error_m, " m") + ")";
   out += c.sweep >= 0 ? ", sweep " + std::to_string(c.sweep) : std::string(", outside a sweep");
-  out += ", forward overlap " + opt(c.forward_overlap, "") + ", side overlap " + opt(c.side_overlap, "");
+  out += ", forward overlap " + opt(c.forward_overlap, "");
+  out += ", side overlap " + opt(c.side_overlap, "");
   return out;
 }
 
