@@ -14,6 +14,9 @@ struct PoseEstimate {
   core::Pose pose{};      // T_map_base
   Eigen::Vector3d v_map_m_s = Eigen::Vector3d::Zero();
   bool valid = false;
+  // Changes when the estimator's solution jumps (MAVLink ODOMETRY reset_counter, or a jump the
+  // driver detected): a reference planned from an estimate of an older epoch must not be sent.
+  std::uint32_t reset_epoch = 0;
 };
 
 class PoseSource {
