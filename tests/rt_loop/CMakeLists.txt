@@ -1,2 +1,7 @@
 saflip_add_test(NAME test_spsc_ring SOURCES test_spsc_ring.cpp LIBS saflip_rt_telemetry saflip_test_support)
 saflip_add_test(NAME test_flight_cycle SOURCES test_flight_cycle.cpp LIBS saflip_rt_cycle saflip_test_support)
+saflip_add_test(NAME test_latency_histogram SOURCES test_latency_histogram.cpp LIBS saflip_rt_executive)
+saflip_add_test(NAME test_executive SOURCES test_executive.cpp
+  LIBS saflip_rt_executive saflip_drivers_linux saflip_test_support)
+saflip_add_test(NAME test_drainer SOURCES test_drainer.cpp LIBS saflip_rt_executive saflip_rt_telemetry)
+saflip_add_test(NAME test_rt_setup SOURCES test_rt_setup.cpp LIBS saflip_rt_executive)
