@@ -5,4 +5,4 @@
 # (UBSan's vptr check in the ci preset) need the typeinfo that -fno-rtti leaves out.
 saflip_add_library(NAME saflip_drivers_net
   SOURCES src/udp_receiver.cpp
-  DEPENDS saflip_hal)
+  DEPENDS saflip_hal saflip_drivers_linux)

@@ -5,4 +5,4 @@ saflip_add_library(NAME saflip_drivers_socketcan
   SOURCES
     src/socketcan.cpp
     src/frame_codec.cpp
-  DEPENDS saflip_hal)
+  DEPENDS saflip_hal saflip_drivers_linux)

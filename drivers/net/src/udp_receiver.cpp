@@ -6,22 +6,17 @@
 
 #include <cerrno>
 #include <cstring>
-#include <ctime>
+
+#include "saflip/linux/receive_ancillary.hpp"
+#include "saflip/linux/time.hpp"
 
 namespace saflip::drivers::net {
 namespace {
 
-// Room for SCM_TIMESTAMPNS (timespec) and SO_RXQ_OVFL (u32), with alignment.
-constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64;
+constexpr std::size_t kControlBytes = linux::kReceiveControlBytes;
 
 std::string sys_error(const std::string& what) {
   return what + ": " + std::strerror(errno);
-}
-
-std::int64_t now_ns(clockid_t clock) {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
 }
 
 }  // namespace
@@ -40,10 +35,7 @@ UdpReceiver::~UdpReceiver() {
 }
 
 void UdpReceiver::close() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    fd_ = -1;
-  }
+  fd_.reset();
 }
 
 bool UdpReceiver::open(const UdpConfig& cfg, std::string& error) {
@@ -77,28 +69,28 @@ bool UdpReceiver::open(const UdpConfig& cfg, std::string& error) {
       return false;
     }
   }
-  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) {
+  fd_.reset(::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  if (!fd_) {
     error = sys_error("udp: socket");
     return false;
   }
   const int one = 1;
   // Several sensors (or a sensor and a recorder) may share a port.
-  if (setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
-      setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) != 0 ||
-      setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) != 0) {
+  if (setsockopt(fd_.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
+      setsockopt(fd_.get(), SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) != 0 ||
+      setsockopt(fd_.get(), SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) != 0) {
     error = sys_error("udp: setsockopt (SO_REUSEADDR / SO_TIMESTAMPNS / SO_RXQ_OVFL)");
     close();
     return false;
   }
   // The kernel doubles the value it stores and caps the request at net.core.rmem_max.
   const int want = cfg.receive_buffer_bytes;
-  setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &want, sizeof want);
+  setsockopt(fd_.get(), SOL_SOCKET, SO_RCVBUF, &want, sizeof want);
   socklen_t len = sizeof rcvbuf_bytes_;
-  getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes_, &len);
+  getsockopt(fd_.get(), SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes_, &len);
   if (rcvbuf_bytes_ < want && cfg.force_receive_buffer) {
-    if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &want, sizeof want) == 0) {
-      getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes_, &len);
+    if (setsockopt(fd_.get(), SOL_SOCKET, SO_RCVBUFFORCE, &want, sizeof want) == 0) {
+      getsockopt(fd_.get(), SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes_, &len);
     }
   }
   if (rcvbuf_bytes_ < want) {
@@ -111,20 +103,20 @@ bool UdpReceiver::open(const UdpConfig& cfg, std::string& error) {
   addr.sin_family = AF_INET;
   addr.sin_port = htons(cfg.port);
   addr.sin_addr.s_addr = bind_ip;
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+  if (::bind(fd_.get(), reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
     error = sys_error("udp: bind " + cfg.bind_address + ":" + std::to_string(cfg.port));
     close();
     return false;
   }
   sockaddr_in bound{};
   socklen_t blen = sizeof bound;
-  getsockname(fd_, reinterpret_cast<sockaddr*>(&bound), &blen);
+  getsockname(fd_.get(), reinterpret_cast<sockaddr*>(&bound), &blen);
   local_port_ = ntohs(bound.sin_port);
   if (group != 0) {
     ip_mreq mreq{};
     mreq.imr_multiaddr.s_addr = group;
     mreq.imr_interface.s_addr = iface;
-    if (setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
+    if (setsockopt(fd_.get(), IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
       error = sys_error("udp: join multicast group " + cfg.multicast_group + " on " + cfg.multicast_interface);
       close();
       return false;
@@ -141,7 +133,7 @@ bool UdpReceiver::open(const UdpConfig& cfg, std::string& error) {
 }
 
 int UdpReceiver::receive() {
-  if (fd_ < 0) {
+  if (!fd_) {
     return -1;
   }
   const std::size_t n = msgs_.size();
@@ -159,7 +151,7 @@ int UdpReceiver::receive() {
     msgs_[i].msg_len = 0;
   }
   ++counters_.calls;
-  const int got = recvmmsg(fd_, msgs_.data(), static_cast<unsigned>(n), MSG_DONTWAIT, nullptr);
+  const int got = recvmmsg(fd_.get(), msgs_.data(), static_cast<unsigned>(n), MSG_DONTWAIT, nullptr);
   if (got < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
       return 0;
@@ -168,23 +160,16 @@ int UdpReceiver::receive() {
     return -1;
   }
   // Kernel timestamps are CLOCK_REALTIME: shift them by the current realtime-monotonic offset.
-  const std::int64_t mono = now_ns(CLOCK_MONOTONIC);
-  const std::int64_t offset = now_ns(CLOCK_REALTIME) - mono;
+  const std::int64_t mono = linux::monotonic_ns();
+  const std::int64_t offset = linux::realtime_minus_monotonic_ns();
   int accepted = 0;
   for (int i = 0; i < got; ++i) {
     const auto k = static_cast<std::size_t>(i);
     msghdr& h = msgs_[k].msg_hdr;
-    std::int64_t t_ns = -1;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-        timespec ts{};
-        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        t_ns = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec - offset;
-      } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t dropped = 0;
-        std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
-        counters_.kernel_dropped = dropped;  // cumulative for the socket
-      }
+    const linux::ReceiveAncillary anc = linux::read_receive_ancillary(h);
+    const std::int64_t t_ns = anc.has_stamp ? linux::kernel_stamp_to_monotonic_ns(anc.stamp_realtime, offset) : mono;
+    if (anc.has_overflow) {
+      counters_.kernel_dropped = anc.overflow_total;  // cumulative for the socket
     }
     if ((h.msg_flags & MSG_TRUNC) != 0) {
       ++counters_.truncated;
@@ -194,9 +179,8 @@ int UdpReceiver::receive() {
       ++counters_.wrong_source;
       continue;
     }
-    if (t_ns < 0) {
+    if (!anc.has_stamp) {
       ++counters_.missing_timestamps;
-      t_ns = mono;
     }
     Received& r = received_[static_cast<std::size_t>(accepted)];
     r.payload = {buffers_.data() + k * cfg_.max_datagram_bytes, msgs_[k].msg_len};
@@ -215,10 +199,7 @@ UdpSender::~UdpSender() {
 }
 
 void UdpSender::close() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    fd_ = -1;
-  }
+  fd_.reset();
 }
 
 bool UdpSender::open(const std::string& address, std::uint16_t port, std::string& error,
@@ -229,8 +210,8 @@ bool UdpSender::open(const std::string& address, std::uint16_t port, std::string
     error = "udp sender: '" + address + "' is not an IPv4 address";
     return false;
   }
-  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) {
+  fd_.reset(::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  if (!fd_) {
     error = sys_error("udp sender: socket");
     return false;
   }
@@ -239,7 +220,7 @@ bool UdpSender::open(const std::string& address, std::uint16_t port, std::string
     local.sin_family = AF_INET;
     local.sin_port = htons(bind_port);
     if (!parse_ipv4(bind_address, local.sin_addr.s_addr) ||
-        ::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
+        ::bind(fd_.get(), reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
       error = sys_error("udp sender: bind " + bind_address);
       close();
       return false;
@@ -249,7 +230,7 @@ bool UdpSender::open(const std::string& address, std::uint16_t port, std::string
     // Send the group's datagrams out of the bound interface, not the default route's.
     in_addr iface{};
     parse_ipv4(bind_address, iface.s_addr);
-    if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_IF, &iface, sizeof iface) != 0) {
+    if (setsockopt(fd_.get(), IPPROTO_IP, IP_MULTICAST_IF, &iface, sizeof iface) != 0) {
       error = sys_error("udp sender: IP_MULTICAST_IF " + bind_address);
       close();
       return false;
@@ -263,10 +244,10 @@ bool UdpSender::open(const std::string& address, std::uint16_t port, std::string
 }
 
 bool UdpSender::send(std::span<const std::uint8_t> payload) {
-  if (fd_ < 0) {
+  if (!fd_) {
     return false;
   }
-  const ssize_t n = ::sendto(fd_, payload.data(), payload.size(), MSG_DONTWAIT,
+  const ssize_t n = ::sendto(fd_.get(), payload.data(), payload.size(), MSG_DONTWAIT,
                              reinterpret_cast<const sockaddr*>(&dest_), sizeof dest_);
   return n == static_cast<ssize_t>(payload.size());
 }

@@ -114,7 +114,7 @@ SetupStep set_cpu_affinity(int cpu) {
                   "CPU " + std::to_string(cpu) + " does not exist (" + std::to_string(cpus) + " configured)",
                   "not pinned");
   }
-  cpu_set_t set;
+  cpu_set_t set{};
   CPU_ZERO(&set);
   CPU_SET(static_cast<std::size_t>(cpu), &set);
   const int err = pthread_setaffinity_np(pthread_self(), sizeof set, &set);

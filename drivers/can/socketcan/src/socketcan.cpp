@@ -10,18 +10,11 @@
 #include <cerrno>
 #include <cstring>
 
+#include "saflip/linux/receive_ancillary.hpp"
+#include "saflip/linux/time.hpp"
 #include "saflip/socketcan/frame_codec.hpp"
 
 namespace saflip::drivers::can {
-namespace {
-
-std::int64_t clock_ns(clockid_t id) {
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-}  // namespace
 
 const char* open_result_name(OpenResult r) {
   switch (r) {
@@ -44,10 +37,7 @@ SocketCan::~SocketCan() {
 }
 
 void SocketCan::close_socket() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-  }
-  fd_ = -1;
+  fd_.reset();
   fd_enabled_ = false;
 }
 
@@ -64,16 +54,16 @@ OpenResult SocketCan::open(std::string_view iface) {
 }
 
 OpenResult SocketCan::open_socket() {
-  const int s = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-  if (s < 0) {
+  linux::UniqueFd sock(::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW));
+  if (!sock) {
     last_errno_ = errno;
     return errno == EAFNOSUPPORT || errno == EPROTONOSUPPORT ? OpenResult::kNoCanSupport : OpenResult::kSocketError;
   }
+  const int s = sock.get();
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, name_.data(), name_.size());
   if (::ioctl(s, SIOCGIFINDEX, &ifr) < 0) {
     last_errno_ = errno;
-    ::close(s);
     return OpenResult::kNoSuchInterface;
   }
   const int index = ifr.ifr_ifindex;
@@ -114,10 +104,9 @@ OpenResult SocketCan::open_socket() {
   addr.can_ifindex = index;
   if (::bind(s, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) < 0) {
     last_errno_ = errno;
-    ::close(s);
-    return errno == ENODEV ? OpenResult::kNoSuchInterface : OpenResult::kSocketError;
+    return last_errno_ == ENODEV ? OpenResult::kNoSuchInterface : OpenResult::kSocketError;
   }
-  fd_ = s;
+  fd_ = std::move(sock);
   ifindex_ = index;
   fd_enabled_ = fd;
   last_ovfl_ = 0;
@@ -138,17 +127,17 @@ void SocketCan::on_down(int err) {
 }
 
 void SocketCan::maybe_recover() {
-  const std::int64_t now = clock_ns(CLOCK_MONOTONIC);
+  const std::int64_t now = linux::monotonic_ns();
   if (now < next_recover_ns_) {
     return;
   }
   next_recover_ns_ = now + cfg_.reopen_interval_ns;
-  if (fd_ >= 0 && !need_reopen_) {
+  if (fd_ && !need_reopen_) {
     ifreq ifr{};
     std::memcpy(ifr.ifr_name, name_.data(), name_.size());
-    if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0 || ifr.ifr_ifindex != ifindex_) {
+    if (::ioctl(fd_.get(), SIOCGIFINDEX, &ifr) < 0 || ifr.ifr_ifindex != ifindex_) {
       need_reopen_ = true;  // gone, or replaced by a new interface of the same name
-    } else if (::ioctl(fd_, SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) != 0) {
+    } else if (::ioctl(fd_.get(), SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) != 0) {
       health_.state = hal::CanBusState::kActive;
       return;
     } else {
@@ -164,9 +153,9 @@ void SocketCan::maybe_recover() {
 }
 
 int SocketCan::send(const hal::CanFrame& frame) {
-  if (health_.state == hal::CanBusState::kDown || fd_ < 0) {
+  if (health_.state == hal::CanBusState::kDown || !fd_) {
     maybe_recover();
-    if (health_.state == hal::CanBusState::kDown || fd_ < 0) {
+    if (health_.state == hal::CanBusState::kDown || !fd_) {
       return -1;
     }
   }
@@ -177,7 +166,7 @@ int SocketCan::send(const hal::CanFrame& frame) {
     return -1;
   }
   for (int attempt = 0;; ++attempt) {
-    const ssize_t w = ::send(fd_, &kf, n, MSG_DONTWAIT);
+    const ssize_t w = ::send(fd_.get(), &kf, n, MSG_DONTWAIT);
     if (w == static_cast<ssize_t>(n)) {
       ++health_.tx_frames;
       return 1;
@@ -190,8 +179,8 @@ int SocketCan::send(const hal::CanFrame& frame) {
         return 0;
       }
       ++health_.tx_enobufs_retries;
-      pollfd p{fd_, POLLOUT, 0};
-      const timespec wait{0, static_cast<long>(cfg_.send_retry_wait_ns)};
+      pollfd p{fd_.get(), POLLOUT, 0};
+      const timespec wait = linux::to_timespec(cfg_.send_retry_wait_ns);
       (void)::ppoll(&p, 1, &wait, nullptr);
       continue;
     }
@@ -209,28 +198,18 @@ int SocketCan::send(const hal::CanFrame& frame) {
 
 void SocketCan::handle_cmsgs(msghdr& msg, std::int64_t realtime_to_mono_ns, std::int64_t now_mono_ns,
                              std::int64_t& t_ns) {
-  t_ns = now_mono_ns;
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level != SOL_SOCKET) {
-      continue;
-    }
-    if (c->cmsg_type == SO_TIMESTAMPNS) {
-      timespec ts{};
-      std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
-      t_ns = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec - realtime_to_mono_ns;
-    } else if (c->cmsg_type == SO_RXQ_OVFL) {
-      std::uint32_t ovfl = 0;
-      std::memcpy(&ovfl, CMSG_DATA(c), sizeof(ovfl));
-      health_.rx_kernel_dropped += static_cast<std::uint32_t>(ovfl - last_ovfl_);  // wraps at 2^32
-      last_ovfl_ = ovfl;
-    }
+  const linux::ReceiveAncillary anc = linux::read_receive_ancillary(msg);
+  t_ns = anc.has_stamp ? linux::kernel_stamp_to_monotonic_ns(anc.stamp_realtime, realtime_to_mono_ns) : now_mono_ns;
+  if (anc.has_overflow) {
+    health_.rx_kernel_dropped += static_cast<std::uint32_t>(anc.overflow_total - last_ovfl_);  // wraps at 2^32
+    last_ovfl_ = anc.overflow_total;
   }
 }
 
 int SocketCan::receive(std::span<hal::CanFrame> out) {
-  if (health_.state == hal::CanBusState::kDown || fd_ < 0) {
+  if (health_.state == hal::CanBusState::kDown || !fd_) {
     maybe_recover();
-    if (health_.state == hal::CanBusState::kDown || fd_ < 0) {
+    if (health_.state == hal::CanBusState::kDown || !fd_) {
       return -1;
     }
   }
@@ -244,7 +223,7 @@ int SocketCan::receive(std::span<hal::CanFrame> out) {
       rx_msgs_[i].msg_hdr.msg_control = rx_cmsg_[i].data();
       rx_msgs_[i].msg_hdr.msg_controllen = rx_cmsg_[i].size();
     }
-    const int n = ::recvmmsg(fd_, rx_msgs_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
+    const int n = ::recvmmsg(fd_.get(), rx_msgs_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
     if (n < 0) {
       const int err = errno;
       if (err == EAGAIN || err == EINTR) {
@@ -254,8 +233,8 @@ int SocketCan::receive(std::span<hal::CanFrame> out) {
       return delivered > 0 ? delivered : -1;
     }
     // One clock pair per batch maps the kernel's CLOCK_REALTIME stamps to CLOCK_MONOTONIC.
-    const std::int64_t mono = clock_ns(CLOCK_MONOTONIC);
-    const std::int64_t offset = clock_ns(CLOCK_REALTIME) - mono;
+    const std::int64_t mono = linux::monotonic_ns();
+    const std::int64_t offset = linux::realtime_minus_monotonic_ns();
     for (int i = 0; i < n; ++i) {
       mmsghdr& m = rx_msgs_[static_cast<std::size_t>(i)];
       std::int64_t t_ns = 0;

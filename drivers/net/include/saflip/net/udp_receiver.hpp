@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "saflip/hal/datagram.hpp"
+#include "saflip/linux/unique_fd.hpp"
 
 namespace saflip::drivers::net {
 
@@ -74,10 +75,10 @@ class UdpReceiver final : public hal::DatagramSource {
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
   [[nodiscard]] std::uint16_t local_port() const { return local_port_; }
   [[nodiscard]] int receive_buffer_bytes() const { return rcvbuf_bytes_; }  // as the kernel reports it
-  [[nodiscard]] int fd() const { return fd_; }
+  [[nodiscard]] int fd() const { return fd_.get(); }
 
  private:
-  int fd_ = -1;
+  linux::UniqueFd fd_;
   UdpConfig cfg_{};
   std::uint32_t source_ip_ = 0;  // network order; 0 = any
   std::uint16_t local_port_ = 0;
@@ -109,7 +110,7 @@ class UdpSender {
   void close();
 
  private:
-  int fd_ = -1;
+  linux::UniqueFd fd_;
   sockaddr_in dest_{};
 };
 

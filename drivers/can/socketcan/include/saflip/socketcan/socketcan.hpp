@@ -25,6 +25,8 @@
 #include <string_view>
 
 #include "saflip/hal/can.hpp"
+#include "saflip/linux/receive_ancillary.hpp"
+#include "saflip/linux/unique_fd.hpp"
 
 namespace saflip::drivers::can {
 
@@ -71,7 +73,7 @@ class SocketCan final : public hal::CanBus {
   [[nodiscard]] hal::CanBusHealth health() const override { return health_; }
 
   /// The socket, for poll()/select() by non-real-time callers; -1 while closed.
-  [[nodiscard]] int fd() const { return fd_; }
+  [[nodiscard]] int fd() const { return fd_.get(); }
   [[nodiscard]] int last_errno() const { return last_errno_; }
 
  private:
@@ -83,7 +85,7 @@ class SocketCan final : public hal::CanBus {
 
   SocketCanConfig cfg_;
   std::array<char, IFNAMSIZ> name_{};
-  int fd_ = -1;
+  linux::UniqueFd fd_;
   int ifindex_ = 0;
   bool fd_enabled_ = false;
   bool need_reopen_ = false;
@@ -93,7 +95,7 @@ class SocketCan final : public hal::CanBus {
   hal::CanBusHealth health_{};
 
   // recvmmsg state, preallocated.
-  static constexpr std::size_t kCmsgBytes = CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64;
+  static constexpr std::size_t kCmsgBytes = linux::kReceiveControlBytes;
   std::array<canfd_frame, kBatch> rx_frames_{};
   std::array<iovec, kBatch> rx_iov_{};
   std::array<mmsghdr, kBatch> rx_msgs_{};
