@@ -1,14 +1,10 @@
 #pragma once
 // `saflip sim run`: flies one mission in the simulated world, faster than real time, with the
 // flight software's own cycle (rt_loop FlightCycle) reading simulated devices through the
-// firmware's decoders (DESIGN 7):
-//
-//   world (Embree) -> SimVelodyne -> byte-exact UDP payloads -> VelodyneSource -> LidarScan
-//   vehicle        -> SimImu      -> DroneCAN frames        -> DroneCanImuSource -> ImuSample
-//   vehicle estimate (noisy)      -> PoseSource;   FlightCycle reference -> the vehicle
-//
-// then scores the flight from ground truth (DESIGN 7.1) and writes out/<name>/metrics.json,
-// report.html and flight.mcap.
+// firmware's decoders (sim_rig.hpp), paced by the firmware's own executive (rt_loop/executive)
+// over a simulated clock whose sleeps step the world (sim_clock.hpp, DESIGN 6); then scores the
+// flight from ground truth (DESIGN 7.1) and writes out/<name>/metrics.json, report.html and
+// flight.mcap (flight_recorder.hpp, mission_outcome.hpp).
 //
 // Host code: allocates at set-up and for its records; one thread.
 
