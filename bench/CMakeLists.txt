@@ -26,3 +26,17 @@ target_sources(saflip_bench PRIVATE planner_bench.cpp)
 # BM_World*: simulator ground truth - batched vs single ray casts, nearest point, scoring queries.
 target_sources(saflip_bench PRIVATE world_bench.cpp)
 target_link_libraries(saflip_bench PRIVATE saflip_sim_scoring saflip_sim_world)
+# saflip_bench_executive: the executive's wake-up latency beside cyclictest (rt-tests) in the same
+# run, as JSON (issue 10). A long run is a measurement, not a test; CI only smokes a 1 s run.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+saflip_add_executable(NAME saflip_bench_executive SOURCES executive_latency.cpp
+  DEPENDS saflip_rt_executive saflip_drivers_linux CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(saflip_bench_executive PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(SAFLIP_BUILD_TESTS)
+  add_test(NAME bench_executive_json_smoke
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:saflip_bench_executive> -DPYTHON=${Python3_EXECUTABLE}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/executive_smoke.json
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/executive_json_smoke.cmake)
+  set_tests_properties(bench_executive_json_smoke PROPERTIES LABELS "unit;bench" TIMEOUT 60)
+endif()

@@ -17,6 +17,8 @@ packages=(
   # HIL tests (tests/hil): User-Mode Linux gives a kernel with vcan where the host has no CAN;
   # can-utils (cansend/candump) for interoperation; iproute2 (`ip`) creates the vcan link
   user-mode-linux can-utils iproute2
+  # the executive's latency benchmark (bench/executive_latency.cpp) runs cyclictest beside it
+  rt-tests
 )
 
 sudo_cmd=()
