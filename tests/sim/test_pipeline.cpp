@@ -9,13 +9,15 @@
 #include <filesystem>
 #include <numbers>
 
-#include "saflip/sim/log/flight_log.hpp"
+#include "saflip/rt/log/flight_log.hpp"
 #include "saflip/sim/report/report.hpp"
 #include "saflip/sim/scoring/metrics.hpp"
 #include "saflip/sim/vehicle/multirotor.hpp"
 #include "saflip/sim/world/scenes.hpp"
 
 namespace saflip::sim {
+
+using rt::log::FlightLog;
 namespace {
 
 constexpr std::int64_t kStep = 20'000'000;  // 50 Hz

@@ -8,7 +8,7 @@
 #include "saflip/can_imu/dronecan_imu_source.hpp"
 #include "saflip/lidar_source/packet_lidar_source.hpp"
 #include "saflip/rt/flight_cycle.hpp"
-#include "saflip/sim/log/flight_log.hpp"
+#include "saflip/rt/log/flight_log.hpp"
 #include "saflip/sim/report/report.hpp"
 #include "saflip/sim/run/memory_links.hpp"
 #include "saflip/sim/run/sim_imu.hpp"
@@ -20,6 +20,9 @@
 #include "saflip/sim/world/world.hpp"
 
 namespace saflip::sim {
+
+using rt::log::FlightLog;
+namespace foxglove = rt::log::foxglove;
 namespace {
 
 constexpr std::int64_t kT0Ns = 1'000'000'000;

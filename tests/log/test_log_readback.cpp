@@ -9,30 +9,13 @@
 #include <filesystem>
 
 #include "log_fixture.hpp"
+#include "node_reader.hpp"
 
-namespace saflip::sim {
+namespace saflip::rt::log {
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out;
-};
-
-RunResult run_reader(const std::string& mcap) {
-  const std::string cmd = std::string("NODE_PATH='") + SAFLIP_MCAP_NODE_MODULES + "' '" + SAFLIP_NODE_EXECUTABLE +
-                          "' '" + SAFLIP_MCAP_READER_SCRIPT + "' '" + mcap + "'";
-  RunResult r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    return r;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) {
-    r.out.append(buf.data(), n);
-  }
-  r.status = ::pclose(p);
-  return r;
+test::RunResult run_reader(const std::string& mcap) {
+  return test::run_node_reader(SAFLIP_MCAP_READER_SCRIPT, mcap);
 }
 
 std::string temp_file(const char* name) {
@@ -44,7 +27,7 @@ TEST(McapReadBack, GivenASimulatedFlightLogWhenReadByTheOfficialReaderThenChanne
   std::string error;
   const test::ExpectedCounts n;
   ASSERT_TRUE(test::write_sample_flight(path, error, n)) << error;
-  const RunResult r = run_reader(path);
+  const test::RunResult r = run_reader(path);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
 
@@ -95,10 +78,10 @@ TEST(McapReadBack, GivenATruncatedFileWhenReadByTheOfficialReaderThenItIsRejecte
   std::string error;
   ASSERT_TRUE(test::write_sample_flight(path, error)) << error;
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 20);  // footer cut off
-  const RunResult r = run_reader(path);
+  const test::RunResult r = run_reader(path);
   EXPECT_NE(r.status, 0) << r.out;
   std::filesystem::remove(path);
 }
 
 }  // namespace
-}  // namespace saflip::sim
+}  // namespace saflip::rt::log

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "saflip/sim/log/flight_log.hpp"
+#include "saflip/rt/log/flight_log.hpp"
 
-namespace saflip::sim::test {
+namespace saflip::rt::log::test {
 
 struct ExpectedCounts {
   int poses = 12, estimates = 12, references = 6, horizons = 6, scans = 2, landmarks = 1, captures = 3, events = 4;
@@ -57,4 +57,4 @@ inline bool write_sample_flight(const std::string& path, std::string& error, con
   return log.close(error);
 }
 
-}  // namespace saflip::sim::test
+}  // namespace saflip::rt::log::test

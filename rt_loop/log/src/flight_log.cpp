@@ -1,8 +1,8 @@
-#include "saflip/sim/log/flight_log.hpp"
+#include "saflip/rt/log/flight_log.hpp"
 
 #include <algorithm>
 
-namespace saflip::sim {
+namespace saflip::rt::log {
 namespace {
 
 constexpr std::string_view kFrame = "map";
@@ -13,6 +13,7 @@ bool FlightLog::open(const std::string& path, const Options& options, std::strin
   options_ = options;
   McapWriter::Options writer_options;
   writer_options.chunk_size = options.chunk_size;
+  writer_options.chunk_duration_ns = options.chunk_duration_ns;
   if (!writer_.open(path, writer_options, error)) {
     return false;
   }
@@ -111,4 +112,4 @@ bool FlightLog::event(std::int64_t t_ns, std::string_view from, std::string_view
   return put(events_, t_ns, foxglove::log(t_ns, level, "mission", text));
 }
 
-}  // namespace saflip::sim
+}  // namespace saflip::rt::log

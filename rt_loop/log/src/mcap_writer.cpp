@@ -1,9 +1,9 @@
-#include "saflip/sim/log/mcap_writer.hpp"
+#include "saflip/rt/log/mcap_writer.hpp"
 
 #include <algorithm>
 #include <array>
 
-namespace saflip::sim {
+namespace saflip::rt::log {
 namespace {
 
 constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
@@ -136,6 +136,9 @@ bool McapWriter::open(const std::string& path, const Options& options, std::stri
   h.str(options_.profile);
   h.str(options_.library);
   put(record(kHeader, h));
+  if (std::fflush(file_) != 0) {
+    io_error_ = true;
+  }
   if (io_error_) {
     error = path + ": write failed";
     return false;
@@ -209,10 +212,20 @@ bool McapWriter::write(std::uint16_t channel_id, std::uint64_t log_time_ns, std:
   end_time_ = std::max(end_time_, log_time_ns);
   ++message_count_;
   ++channel_counts_[channel_id];
-  if (chunk_.size() >= options_.chunk_size) {
+  const bool chunk_full = chunk_.size() >= options_.chunk_size;
+  const bool chunk_old =
+      options_.chunk_duration_ns > 0 && chunk_end_time_ - chunk_start_time_ >= options_.chunk_duration_ns;
+  if (chunk_full || chunk_old) {
     return flush_chunk();
   }
   return true;
+}
+
+bool McapWriter::flush() {
+  if (file_ == nullptr) {
+    return false;
+  }
+  return flush_chunk();
 }
 
 bool McapWriter::flush_chunk() {
@@ -252,6 +265,10 @@ bool McapWriter::flush_chunk() {
   chunk_.clear();
   chunk_index_.clear();
   chunk_has_messages_ = false;
+  // To the kernel now: a process killed after this line still leaves this chunk in the file.
+  if (std::fflush(file_) != 0) {
+    io_error_ = true;
+  }
   return !io_error_;
 }
 
@@ -358,4 +375,4 @@ bool McapWriter::close(std::string& error) {
   return true;
 }
 
-}  // namespace saflip::sim
+}  // namespace saflip::rt::log

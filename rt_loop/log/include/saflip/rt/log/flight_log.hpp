@@ -1,9 +1,9 @@
 #pragma once
-// flight.mcap of a simulated mission (issue 6): JSON channels with Foxglove schemas, so the file
-// opens in Foxglove's 3D, plot and log panels. All in frame "map" (ENU).
+// flight.mcap of a mission, flown or simulated (issues 6, 10): JSON channels with Foxglove
+// schemas, so the file opens in Foxglove's 3D, plot and log panels. All in frame "map" (ENU).
 //
 //   topic                    schema                  what
-//   /vehicle/pose            foxglove.PoseInFrame    true vehicle pose
+//   /vehicle/pose            foxglove.PoseInFrame    true vehicle pose (simulator only)
 //   /vehicle/pose_estimate   foxglove.PoseInFrame    the autopilot's noisy estimate (planner input)
 //   /planner/reference       foxglove.PoseInFrame    the reference sent to the autopilot
 //   /planner/horizon         foxglove.PosesInFrame   the predicted horizon (N view poses)
@@ -12,7 +12,9 @@
 //   /mission/captures        foxglove.SceneUpdate    one entity per capture (camera arrow)
 //   /mission/events          foxglove.Log            state changes with their reasons
 //
-// Host code: allocates, writes a file; the simulator's non-real-time side. One thread.
+// Non-real-time code: allocates, writes a file, may throw std::bad_alloc; saflip-fw's drainer
+// thread or the simulator, never the real-time thread. One thread. A log cut by SIGKILL keeps
+// every chunk that had closed (McapWriter), at most `chunk_duration_ns` of log time is lost.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -21,16 +23,17 @@
 #include <string_view>
 
 #include "saflip/core/pose.hpp"
-#include "saflip/sim/log/foxglove.hpp"
-#include "saflip/sim/log/mcap_writer.hpp"
+#include "saflip/rt/log/foxglove.hpp"
+#include "saflip/rt/log/mcap_writer.hpp"
 
-namespace saflip::sim {
+namespace saflip::rt::log {
 
 class FlightLog {
  public:
   struct Options {
-    std::size_t max_cloud_points = 20000;  // clouds are thinned to at most this many points
-    std::size_t chunk_size = 1U << 20U;    // MCAP chunk size in bytes
+    std::size_t max_cloud_points = 20000;             // clouds are thinned to at most this many points
+    std::size_t chunk_size = 1U << 20U;               // MCAP chunk size in bytes
+    std::uint64_t chunk_duration_ns = 1'000'000'000;  // and at most this much log time per chunk
   };
 
   /// Creates the file and registers every channel above. False with a message naming the path.
@@ -51,6 +54,8 @@ class FlightLog {
   bool event(std::int64_t t_ns, std::string_view from, std::string_view to, std::string_view reason,
              foxglove::LogLevel level = foxglove::LogLevel::kInfo);
 
+  /// Closes the open chunk and hands it to the kernel (McapWriter::flush), e.g. when idle.
+  bool flush() { return writer_.flush(); }
   bool close(std::string& error) { return writer_.close(error); }
   [[nodiscard]] const McapWriter& writer() const { return writer_; }
 
@@ -64,4 +69,4 @@ class FlightLog {
   std::vector<Eigen::Vector3f> thinned_;
 };
 
-}  // namespace saflip::sim
+}  // namespace saflip::rt::log

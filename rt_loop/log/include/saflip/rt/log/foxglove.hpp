@@ -16,7 +16,7 @@
 
 #include "saflip/core/pose.hpp"
 
-namespace saflip::sim::foxglove {
+namespace saflip::rt::log::foxglove {
 
 enum class Schema { kPoseInFrame, kPosesInFrame, kPointCloud, kSceneUpdate, kLog };
 
@@ -69,4 +69,4 @@ nlohmann::json log(std::int64_t t_ns, LogLevel level, std::string_view name, std
 /// RFC 4648 base64 with padding.
 std::string base64(std::span<const std::uint8_t> bytes);
 
-}  // namespace saflip::sim::foxglove
+}  // namespace saflip::rt::log::foxglove

@@ -2,9 +2,9 @@
 #include <cstring>
 #include <vector>
 
-#include "saflip/sim/log/foxglove.hpp"
+#include "saflip/rt/log/foxglove.hpp"
 
-namespace saflip::sim::foxglove {
+namespace saflip::rt::log::foxglove {
 namespace {
 
 using nlohmann::json;
@@ -145,4 +145,4 @@ std::string base64(std::span<const std::uint8_t> bytes) {
   return out;
 }
 
-}  // namespace saflip::sim::foxglove
+}  // namespace saflip::rt::log::foxglove

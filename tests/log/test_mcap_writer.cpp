@@ -10,10 +10,10 @@
 #include <map>
 
 #include "log_fixture.hpp"
-#include "saflip/sim/log/foxglove.hpp"
-#include "saflip/sim/log/mcap_writer.hpp"
+#include "saflip/rt/log/foxglove.hpp"
+#include "saflip/rt/log/mcap_writer.hpp"
 
-namespace saflip::sim {
+namespace saflip::rt::log {
 namespace {
 
 std::uint64_t le(const std::vector<std::uint8_t>& b, std::size_t at, int n) {
@@ -159,5 +159,28 @@ TEST(McapWriter, GivenAClosedOrUnopenedWriterThenMessagesAreRefusedAndCounted) {
   std::filesystem::remove(path);
 }
 
+TEST(McapWriter, GivenMessagesSpanningMoreThanTheChunkDurationThenEachChunkHoldsAtMostThatMuchLogTime) {
+  const std::string path = temp_file("saflip_test_duration.mcap");
+  McapWriter w;
+  McapWriter::Options options;
+  options.chunk_size = 1U << 30U;           // never by size
+  options.chunk_duration_ns = 100'000'000;  // 100 ms
+  std::string error;
+  ASSERT_TRUE(w.open(path, options, error)) << error;
+  const std::uint16_t c = w.add_channel(w.add_schema("s", "jsonschema", "{}"), "/t", "json");
+  for (std::uint64_t i = 0; i < 50; ++i) {  // 10 ms apart: 0.49 s of log time
+    ASSERT_TRUE(w.write(c, i * 10'000'000, i * 10'000'000, "{}"));
+  }
+  // A chunk closes at the message that makes it span 100 ms: 11 messages each, 4 complete.
+  EXPECT_EQ(w.chunk_count(), 4U);
+  ASSERT_TRUE(w.flush());  // the open chunk (6 messages) goes out now, not at close
+  EXPECT_EQ(w.chunk_count(), 5U);
+  EXPECT_TRUE(w.flush());  // nothing open: no empty chunk
+  EXPECT_EQ(w.chunk_count(), 5U);
+  ASSERT_TRUE(w.close(error)) << error;
+  EXPECT_FALSE(w.flush());
+  std::filesystem::remove(path);
+}
+
 }  // namespace
-}  // namespace saflip::sim
+}  // namespace saflip::rt::log

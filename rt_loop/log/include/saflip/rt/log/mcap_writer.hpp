@@ -7,7 +7,16 @@
 // Channels, Statistics, Chunk Indexes) with Summary Offsets and a Footer carrying the summary
 // CRC. The test reads files back with the official @mcap/core reader, CRCs checked.
 //
-// Host code (sim): allocates; does file I/O; never on the real-time path. One thread.
+// Survives SIGKILL: records go out in chunks that each hold at most `chunk_size` bytes or
+// `chunk_duration_ns` of log time, and every chunk (with its message indexes) is handed to the
+// kernel (fflush) as it closes. A process killed mid-log leaves a file without summary and footer
+// whose every complete chunk a streaming reader (@mcap/core's McapStreamReader) still reads: all
+// messages but those of the chunk that was open. A schema or channel goes into the open chunk
+// when it is registered, so it is in the file before any message on it.
+// Power loss is another matter: the kernel writes pages back when it chooses (no fsync here).
+//
+// Non-real-time code: allocates, does file I/O and may throw std::bad_alloc; runs on the
+// firmware's drainer thread or in the simulator, never on the real-time thread. One thread.
 
 #include <cstdint>
 #include <cstdio>
@@ -17,7 +26,7 @@
 #include <string_view>
 #include <vector>
 
-namespace saflip::sim {
+namespace saflip::rt::log {
 
 /// CRC-32 (IEEE 802.3, reflected, as zlib) continued from `crc` (0 to start). O(n), no allocation.
 std::uint32_t crc32_update(std::uint32_t crc, std::span<const std::uint8_t> data);
@@ -27,7 +36,10 @@ class McapWriter {
   struct Options {
     std::string profile;  // "" : no well-known profile (JSON channels need none)
     std::string library = "saflip";
-    std::size_t chunk_size = 1U << 20U;  // flush a chunk once its records reach this many bytes
+    std::size_t chunk_size = 1U << 20U;  // close a chunk once its records reach this many bytes
+    // ... or once its messages span this much log time, so a SIGKILL loses at most about this
+    // much of the log (0: no time bound).
+    std::uint64_t chunk_duration_ns = 1'000'000'000;
   };
 
   McapWriter() = default;
@@ -50,6 +62,10 @@ class McapWriter {
   /// closed writer (counted in refused_messages()).
   bool write(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns, std::string_view data);
 
+  /// Closes the open chunk now and hands it to the kernel, so everything written so far survives
+  /// a SIGKILL (a drainer calls this when its input goes quiet). False on an I/O error. O(chunk).
+  bool flush();
+
   /// Flushes the last chunk, writes Data End, Summary, Summary Offsets, Footer and magic.
   /// False with a message on an I/O error. Idempotent.
   bool close(std::string& error);
@@ -57,6 +73,8 @@ class McapWriter {
   [[nodiscard]] bool is_open() const { return file_ != nullptr; }
   [[nodiscard]] std::uint64_t message_count() const { return message_count_; }
   [[nodiscard]] std::uint64_t refused_messages() const { return refused_messages_; }
+  /// Chunks written to the file so far.
+  [[nodiscard]] std::size_t chunk_count() const { return chunk_indexes_.size(); }
 
  private:
   struct ChunkIndex {
@@ -91,4 +109,4 @@ class McapWriter {
   std::uint64_t start_time_ = 0, end_time_ = 0;
 };
 
-}  // namespace saflip::sim
+}  // namespace saflip::rt::log

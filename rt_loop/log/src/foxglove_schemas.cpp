@@ -1,8 +1,8 @@
 // JSON Schemas of the Foxglove message types saflip logs, built from small pieces so each shared
 // type (time, vector, quaternion, pose, colour) is defined once.
-#include "saflip/sim/log/foxglove.hpp"
+#include "saflip/rt/log/foxglove.hpp"
 
-namespace saflip::sim::foxglove {
+namespace saflip::rt::log::foxglove {
 namespace {
 
 using nlohmann::json;
@@ -188,4 +188,4 @@ std::string schema_text(Schema s) {
   return make(s).dump();
 }
 
-}  // namespace saflip::sim::foxglove
+}  // namespace saflip::rt::log::foxglove
