@@ -14,18 +14,25 @@ function(saflip_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(SAFLIP_SANITIZE)
-    # No vptr check: real-time targets are built without RTTI, and UBSan's vptr check in the code
-    # that calls their virtual functions would find no type information to check against.
+    # No vptr check: the NO_RTTI targets (below) have no type information for UBSan's vptr check
+    # in the code that calls into them to check against.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr
                                              -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr)
   endif()
 endfunction()
 
-# saflip_add_library(NAME <target> [REALTIME] SOURCES ... [DEPENDS ...] [PRIVATE_DEPENDS ...])
-# REALTIME marks code that must never throw: it is compiled without exceptions (DESIGN 2).
+# saflip_add_library(NAME <target> [REALTIME] [NO_RTTI] SOURCES ... [DEPENDS ...] [PRIVATE_DEPENDS ...])
+# REALTIME marks flight code, which must never throw: it is compiled without exceptions (DESIGN 2),
+#   so a `throw` or `try` in it does not compile, and the standard library's would-be throws
+#   (bad_alloc, out_of_range) end the program. Every flight target is REALTIME, polymorphic or not.
+# NO_RTTI also leaves out type information (no dynamic_cast or typeid), for targets that define
+#   no polymorphic class of their own (the pure codecs). Not for a target whose classes implement
+#   a hal interface or are derived from elsewhere: code built with RTTI (tests, tools) that derives
+#   from, or dynamic_casts to, such a class needs its typeinfo, which -fno-rtti does not emit.
+#   Kept apart from REALTIME so that no-RTTI never forces exceptions back on.
 function(saflip_add_library)
-  cmake_parse_arguments(ARG "REALTIME;INTERFACE" "NAME" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "REALTIME;NO_RTTI;INTERFACE" "NAME" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
   if(ARG_INTERFACE)
     add_library(${ARG_NAME} INTERFACE)
     target_include_directories(${ARG_NAME} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -36,7 +43,10 @@ function(saflip_add_library)
     target_link_libraries(${ARG_NAME} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
     saflip_target_defaults(${ARG_NAME})
     if(ARG_REALTIME)
-      target_compile_options(${ARG_NAME} PRIVATE -fno-exceptions -fno-rtti)
+      target_compile_options(${ARG_NAME} PRIVATE -fno-exceptions)
+    endif()
+    if(ARG_NO_RTTI)
+      target_compile_options(${ARG_NAME} PRIVATE -fno-rtti)
     endif()
   endif()
   add_library(saflip::${ARG_NAME} ALIAS ${ARG_NAME})

@@ -34,8 +34,3 @@ add_dependencies(test_lidar_cli saflip_cli)
 saflip_add_test(NAME test_udp_lidar_source
   SOURCES test_udp_lidar_source.cpp
   LIBS saflip_drivers_lidar_source saflip_drivers_net saflip_test_support)
-# saflip_drivers_lidar_source is REALTIME (-fno-rtti), so its polymorphic sources have no typeinfo
-# for UBSan's vptr check to link against; skip that one check in this test only.
-if(SAFLIP_SANITIZE)
-  target_compile_options(test_udp_lidar_source PRIVATE -fno-sanitize=vptr)
-endif()

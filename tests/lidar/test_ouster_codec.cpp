@@ -250,6 +250,15 @@ TEST(OusterCodec, GivenBadMetadata_WhenParsed_ThenTheErrorNamesTheKey) {
   EXPECT_FALSE(o::parse_sensor_info(ok16 + R"("lidar_mode": "1024x10", "data_format": {"udp_profile_lidar": "X"}})",
                                     "m.json", info, err));
   EXPECT_NE(err.find("udp_profile_lidar"), std::string::npos) << err;
+  for (const char* sn : {"12ab", "x", "99999999999999999999999"}) {  // junk, over 64 bits
+    EXPECT_FALSE(
+        o::parse_sensor_info(ok16 + R"("lidar_mode": "1024x10", "prod_sn": ")" + sn + "\"}", "m.json", info, err));
+    EXPECT_NE(err.find("prod_sn"), std::string::npos) << err;
+  }
+  ASSERT_TRUE(
+      o::parse_sensor_info(ok16 + R"("lidar_mode": "1024x10", "prod_sn": "992029000352"})", "m.json", info, err))
+      << err;
+  EXPECT_EQ(info.serial, 992029000352U);
   ASSERT_TRUE(o::parse_sensor_info(ok16 + R"("lidar_mode": "2048x10", "prod_line": "OS-0-16"})", "m.json", info, err))
       << err;
   EXPECT_EQ(info.columns_per_frame, 2048U);

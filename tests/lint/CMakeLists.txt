@@ -34,3 +34,16 @@ if(SAFLIP_CLANG_TIDY)
     set_tests_properties(lint.clang_tidy PROPERTIES LABELS lint TIMEOUT 2400 PROCESSORS 2)
   endif()
 endif()
+
+# Every flight target is built without exceptions (REALTIME), RTTI or not: checked on the build's
+# own compile commands, so a new folder under core, drivers or rt_loop cannot forget it. The
+# folders listed here hold the start-up and non-real-time code allowed to throw.
+set(SAFLIP_EXCEPTIONS_ALLOWED_DIRS "rt_loop/config;rt_loop/log"
+    CACHE STRING "Folders of flight code allowed to use exceptions (start-up loaders, the log)")
+if(CMAKE_EXPORT_COMPILE_COMMANDS)
+  add_test(NAME lint.flight_code_without_exceptions
+           COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}
+                   "-DALLOWED=${SAFLIP_EXCEPTIONS_ALLOWED_DIRS}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/flight_no_exceptions_check.cmake)
+  set_tests_properties(lint.flight_code_without_exceptions PROPERTIES LABELS unit TIMEOUT 120)
+endif()

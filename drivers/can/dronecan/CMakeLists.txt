@@ -1,6 +1,6 @@
 # saflip_drivers_dronecan: DroneCAN (UAVCAN v0) codec and reassembly, NodeStatus publishing.
 # Pure: no sockets, no exceptions, no allocation on receive (notes/can-dronecan.md).
-saflip_add_library(NAME saflip_drivers_dronecan REALTIME
+saflip_add_library(NAME saflip_drivers_dronecan REALTIME NO_RTTI
   SOURCES
     src/crc.cpp
     src/float16.cpp

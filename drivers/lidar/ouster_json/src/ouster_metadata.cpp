@@ -1,5 +1,6 @@
 #include "saflip/ouster/ouster_metadata.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -83,9 +84,9 @@ bool parse_json(const json& root, Ctx& ctx, SensorInfo& info, MetadataNotes& not
   }
   if (const json* v = find(root, {"sensor_info"}, "prod_sn"); v != nullptr) {
     if (v->is_string() && !v->get<std::string>().empty()) {
-      try {
-        info.serial = std::stoull(v->get<std::string>());
-      } catch (const std::exception&) {
+      const std::string& sn = v->get_ref<const std::string&>();
+      const auto [end, ec] = std::from_chars(sn.data(), sn.data() + sn.size(), info.serial);
+      if (ec != std::errc() || end != sn.data() + sn.size()) {
         return ctx.fail("prod_sn", "a decimal serial number");
       }
     } else if (v->is_number_unsigned()) {
@@ -227,12 +228,9 @@ bool parse_sensor_info(std::string_view json_text, const std::string& source, Se
   SensorInfo info;
   MetadataNotes n;
   Ctx ctx{source, error};
-  try {
-    if (!parse_json(root, ctx, info, n)) {
-      return false;
-    }
-  } catch (const json::exception& e) {
-    error = source + ": " + e.what();
+  // Built without exceptions: parse_json checks every value's type before it reads it, so no
+  // accessor of nlohmann-json can fail (one that did would end the program, not throw).
+  if (!parse_json(root, ctx, info, n)) {
     return false;
   }
   out = std::move(info);
