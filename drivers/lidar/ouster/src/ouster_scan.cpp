@@ -1,5 +1,9 @@
 #include "saflip/ouster/ouster_scan.hpp"
 
+#include <bit>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -7,6 +11,8 @@
 #include "saflip/lidar/bytes.hpp"
 
 namespace saflip::drivers::ouster {
+
+static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "decode_column writes points as packed floats");
 
 bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
   if (!validate(info, what)) {
@@ -41,15 +47,25 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
   // so p = (r-n) [ce (cl ca, cl sa, 0) + se (-cl sa, cl ca, 0) + (0, 0, sl)] + n (ce, se, 0); after
   // p_sensor = R p + t (mm -> m) everything but (r-n) is a per-beam or per-column constant.
   const Eigen::Matrix3d rot_m = rot_.cast<double>() * 1e-3;
-  beams_.resize(n);
+  for (auto& a : ring_axes_) {
+    a.resize(n);
+  }
+  pixel_byte_.resize(n);
   for (std::uint32_t b = 0; b < n; ++b) {
     const double ta = -2.0 * std::numbers::pi * info.beam_azimuth_deg[b] / 360.0;
     const double phi = 2.0 * std::numbers::pi * info.beam_altitude_deg[b] / 360.0;
     const double ca = std::cos(ta), sa = std::sin(ta), cl = std::cos(phi), sl = std::sin(phi);
-    beams_[b].u = (rot_m * Eigen::Vector3d(cl * ca, cl * sa, 0)).cast<float>();
-    beams_[b].v = (rot_m * Eigen::Vector3d(-cl * sa, cl * ca, 0)).cast<float>();
-    beams_[b].w = (rot_m * Eigen::Vector3d(0, 0, sl)).cast<float>();
-    beams_[b].ring = order_.ring_of_beam[b];
+    const Eigen::Vector3f u_m = (rot_m * Eigen::Vector3d(cl * ca, cl * sa, 0)).cast<float>();
+    const Eigen::Vector3f v_m = (rot_m * Eigen::Vector3d(-cl * sa, cl * ca, 0)).cast<float>();
+    const Eigen::Vector3f w_m = (rot_m * Eigen::Vector3d(0, 0, sl)).cast<float>();
+    const std::uint32_t r = order_.ring_of_beam[b];
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      ring_axes_[kUx + i][r] = u_m[k];
+      ring_axes_[kVx + i][r] = v_m[k];
+      ring_axes_[kWx + i][r] = w_m[k];
+    }
+    pixel_byte_[r] = 12 * b;
   }
   offset_m_.resize(w);
   const double n_mm = info.lidar_origin_to_beam_origin_mm;
@@ -81,18 +97,27 @@ bool ScanAssembler::in_window(std::uint32_t c) const {
 
 namespace {
 
-// One point by the regrouped formula (see init). Inline: it runs for every point of every packet.
-inline Eigen::Vector3f beam_point_m(float ce, float se, const Eigen::Vector3f& u, const Eigen::Vector3f& v,
-                                    const Eigen::Vector3f& w, const Eigen::Vector3f& offset_m, float along_mm) {
+// One point by the regrouped formula (see init), one axis. Inline: it runs three times for every
+// point of every packet; the same operations in the same order as point_m, so both agree bit for
+// bit (the golden tests compare decoded scans byte by byte).
+inline float axis_m(float ce, float se, float u, float v, float w, float offset_m, float along_mm) {
   return along_mm * (ce * u + se * v + w) + offset_m;
 }
 
 }  // namespace
 
 Eigen::Vector3f ScanAssembler::point_m(std::uint32_t beam, std::uint32_t column, std::uint32_t range_mm) const {
-  const Beam& b = beams_[beam];
-  return beam_point_m(cos_enc_[column], sin_enc_[column], b.u, b.v, b.w, offset_m_[column],
-                      static_cast<float>(range_mm) - n_mm_);
+  const std::uint32_t r = order_.ring_of_beam[beam];
+  const float ce = cos_enc_[column];
+  const float se = sin_enc_[column];
+  const Eigen::Vector3f& o = offset_m_[column];
+  const float along = static_cast<float>(range_mm) - n_mm_;
+  Eigen::Vector3f p;
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    p[k] = axis_m(ce, se, ring_axes_[kUx + i][r], ring_axes_[kVx + i][r], ring_axes_[kWx + i][r], o[k], along);
+  }
+  return p;
 }
 
 void ScanAssembler::begin_scan(std::uint16_t frame_id, std::int64_t t_recv_ns) {
@@ -145,6 +170,89 @@ bool ScanAssembler::flush() {
   }
   finish_scan();
   return true;
+}
+
+void ScanAssembler::decode_column(const std::uint8_t* pixels, std::uint32_t m, std::uint32_t range_mask,
+                                  std::uint32_t t_off, const hal::LidarScan::RawPoints& out, std::size_t base) {
+  // The hot loop (every point of every packet), in passes over the column's rings so that the
+  // arithmetic runs on whole SIMD registers: (1) gather range and reflectivity from the pixel
+  // bytes in ring order, (2) each axis of the points by the regrouped formula over arrays, a
+  // no-return adding NaN instead of -0 (the one addend that leaves every float as it is, so no
+  // branch), (3) range, intensity, valid and time, (4) interleave x, y, z into the scan. The
+  // intermediate arrays are preallocated scratch (scratch_), one column long.
+  const std::uint32_t n = info_.pixels_per_column;
+  // Signed: a range is at most 20 bits, and int -> float converts in one SIMD instruction where
+  // unsigned -> float needs a branch (x86 before AVX-512), which would stop the vectoriser.
+  std::int32_t* mm = scratch_.range_mm.data();
+  std::uint8_t* refl = scratch_.reflectivity.data();
+  const std::uint32_t* pixel_byte = pixel_byte_.data();
+  for (std::uint32_t r = 0; r < n; ++r) {
+    const std::uint8_t* p = pixels + pixel_byte[r];
+    mm[r] = static_cast<std::int32_t>(lidar::le32(p) & range_mask);
+    refl[r] = p[4];
+  }
+  const float ce = cos_enc_[m];
+  const float se = sin_enc_[m];
+  const float n_mm = n_mm_;
+  // The addend, as bits: -0 for a return, quiet NaN for none (integer arithmetic, no branch).
+  constexpr std::uint32_t kNanBits = 0x7FC00000U;
+  constexpr std::uint32_t kMinusZeroBits = 0x80000000U;
+  std::array<float*, 3> xyz = {scratch_.x_m.data(), scratch_.y_m.data(), scratch_.z_m.data()};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const float* u = ring_axes_[kUx + k].data();
+    const float* v = ring_axes_[kVx + k].data();
+    const float* w = ring_axes_[kWx + k].data();
+    const float o = offset_m_[m][static_cast<Eigen::Index>(k)];
+    float* axis = xyz[k];
+    for (std::uint32_t r = 0; r < n; ++r) {
+      const auto rf = static_cast<float>(mm[r]);
+      const std::uint32_t hit_mask = 0U - static_cast<std::uint32_t>(mm[r] != 0);
+      const float addend = std::bit_cast<float>(kNanBits ^ ((kNanBits ^ kMinusZeroBits) & hit_mask));
+      axis[r] = axis_m(ce, se, u[r], v[r], w[r], o, rf - n_mm) + addend;
+    }
+  }
+  float* range = out.range_m + base;
+  std::uint16_t* intensity = out.intensity + base;
+  std::uint8_t* valid = out.valid + base;
+  for (std::uint32_t r = 0; r < n; ++r) {
+    const auto hit = static_cast<std::uint8_t>(mm[r] != 0);
+    range[r] = static_cast<float>(mm[r]) * 1e-3F;  // 0 for no return
+    intensity[r] = static_cast<std::uint16_t>(refl[r] * hit);
+    valid[r] = hit;
+  }
+  std::fill_n(out.t_offset_ns + base, n, t_off);
+  // Eigen::Vector3f is three packed floats (static_assert above): interleave x, y, z as floats,
+  // four points (three registers) at a time where SSE2 is there (every x86-64).
+  float* points = out.xyz_m[base].data();
+  const float* x = xyz[0];
+  const float* y = xyz[1];
+  const float* z = xyz[2];
+  std::uint32_t r = 0;
+#if defined(__SSE2__)
+  for (; r + 4 <= n; r += 4) {
+    const __m128 vx = _mm_loadu_ps(x + r);  // x0 x1 x2 x3
+    const __m128 vy = _mm_loadu_ps(y + r);
+    const __m128 vz = _mm_loadu_ps(z + r);
+    const __m128 xy_lo = _mm_unpacklo_ps(vx, vy);  // x0 y0 x1 y1
+    const __m128 xy_hi = _mm_unpackhi_ps(vx, vy);  // x2 y2 x3 y3
+    // x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3
+    const __m128 a = _mm_shuffle_ps(xy_lo, _mm_shuffle_ps(vz, xy_lo, _MM_SHUFFLE(2, 2, 0, 0)),
+                                    _MM_SHUFFLE(2, 0, 1, 0));  // x0 y0 z0 x1
+    const __m128 b = _mm_shuffle_ps(_mm_shuffle_ps(xy_lo, vz, _MM_SHUFFLE(1, 1, 3, 3)), xy_hi,
+                                    _MM_SHUFFLE(1, 0, 2, 0));  // y1 z1 x2 y2
+    const __m128 c =
+        _mm_shuffle_ps(_mm_shuffle_ps(vz, xy_hi, _MM_SHUFFLE(2, 2, 2, 2)),
+                       _mm_shuffle_ps(xy_hi, vz, _MM_SHUFFLE(3, 3, 3, 3)), _MM_SHUFFLE(2, 0, 2, 0));  // z2 x3 y3 z3
+    _mm_storeu_ps(points + 3 * r, a);
+    _mm_storeu_ps(points + 3 * r + 4, b);
+    _mm_storeu_ps(points + 3 * r + 8, c);
+  }
+#endif
+  for (; r < n; ++r) {
+    points[3 * r] = x[r];
+    points[3 * r + 1] = y[r];
+    points[3 * r + 2] = z[r];
+  }
 }
 
 bool ScanAssembler::add(std::span<const std::uint8_t> payload, std::int64_t t_recv_ns) {
@@ -211,34 +319,8 @@ bool ScanAssembler::add(std::span<const std::uint8_t> payload, std::int64_t t_re
       }
       continue;
     }
-    // Hot loop: read range and reflectivity straight from the pixel bytes; locals keep the tables
-    // out of reach of the scan's float stores (no reloads for possible aliasing).
-    const std::uint8_t* px = payload.data() + fmt_.header_bytes + c * fmt_.column_bytes + fmt_.column_header_bytes;
-    const float ce = cos_enc_[m];
-    const float se = sin_enc_[m];
-    const float n_mm = n_mm_;
-    const Eigen::Vector3f offset = offset_m_[m];
-    const Beam* beams = beams_.data();
-    const hal::LidarScan::RawPoints out = s.raw_points();
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (std::uint32_t b = 0; b < n; ++b, px += 12) {
-      const std::uint32_t mm = lidar::le32(px) & range_mask;
-      const Beam& bm = beams[b];
-      const std::size_t i = base + bm.ring;
-      out.t_offset_ns[i] = t_off;
-      if (mm == 0) {
-        out.xyz_m[i] = Eigen::Vector3f(nan, nan, nan);
-        out.range_m[i] = 0.0F;
-        out.intensity[i] = 0;
-        out.valid[i] = 0;
-        continue;
-      }
-      const auto r = static_cast<float>(mm);
-      out.xyz_m[i] = beam_point_m(ce, se, bm.u, bm.v, bm.w, offset, r - n_mm);
-      out.range_m[i] = r * 1e-3F;
-      out.intensity[i] = px[4];
-      out.valid[i] = 1;
-    }
+    decode_column(payload.data() + fmt_.header_bytes + c * fmt_.column_bytes + fmt_.column_header_bytes, m, range_mask,
+                  t_off, s.raw_points(), base);
   }
   if (used) {
     ++packets_;
