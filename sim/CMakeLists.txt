@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Simulator libraries (DESIGN 7), one target per sub-folder.
 add_subdirectory(common)
+add_subdirectory(devices)
 add_subdirectory(io)
 add_subdirectory(world)
 add_subdirectory(scoring)
@@ -21,7 +22,8 @@ set_target_properties(saflip_cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_B
 # saflip can (DroneCAN over SocketCAN): sim-imu, dump, send.
 target_sources(saflip_cli PRIVATE tool/cmd_can.cpp tool/cmd_can_dump.cpp tool/cmd_can_send.cpp
                                   tool/cmd_can_sim_imu.cpp tool/cmd_can_profile.cpp)
-target_link_libraries(saflip_cli PRIVATE saflip_drivers_socketcan saflip_drivers_dronecan nlohmann_json::nlohmann_json)
+target_link_libraries(saflip_cli PRIVATE saflip_drivers_socketcan saflip_drivers_dronecan saflip_sim_devices
+                                         nlohmann_json::nlohmann_json)
 # saflip lidar (decode|stats): captures through the firmware's LiDAR decoders.
 target_sources(saflip_cli PRIVATE tool/cmd_lidar.cpp tool/lidar_capture.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_drivers_velodyne saflip_drivers_ouster saflip_drivers_ouster_json

@@ -1,6 +1,6 @@
-// `saflip can sim-imu`: a simulated DroneCAN IMU node. Publishes RawIMU at --rate from a motion
-// profile and NodeStatus once a second, through a fault injector (drop, corrupt, reorder frames).
-#include <array>
+// `saflip can sim-imu`: the simulator's DroneCAN IMU node (sim/devices, the same one `saflip sim
+// run` flies with) on a SocketCAN interface. Publishes RawIMU at --rate from a motion profile and
+// NodeStatus once a second, through a fault injector (drop, corrupt, reorder frames).
 #include <ctime>
 #include <iostream>
 #include <map>
@@ -10,13 +10,9 @@
 #include "cmd_can.hpp"
 #include "cmd_can_profile.hpp"
 #include "commands.hpp"
-#include "saflip/core/frames.hpp"
-#include "saflip/dronecan/crc.hpp"
-#include "saflip/dronecan/node_status_publisher.hpp"
-#include "saflip/dronecan/transport.hpp"
+#include "saflip/sim/devices/dronecan_imu_node.hpp"
 
 namespace saflip::tool::can {
-namespace dc = drivers::can::dronecan;
 using nlohmann::json;
 
 namespace {
@@ -92,10 +88,6 @@ class FaultyBus final : public hal::CanBus {
                                               {"reordered", 0},   {"bus_full", 0}, {"send_errors", 0}};
 };
 
-std::array<float, 3> to_f32(const Eigen::Vector3d& v) {
-  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
-}
-
 int run_sim_imu(const SimImuOptions& opt) {
   ImuProfile profile = ImuProfile::builtin();
   if (!opt.profile.empty()) {
@@ -113,41 +105,19 @@ int run_sim_imu(const SimImuOptions& opt) {
   }
   FaultyBus bus(socket, opt);
   install_stop_handlers();
-  const auto node = static_cast<std::uint8_t>(opt.node);
   const std::int64_t start = mono_ns();
   const auto period_ns = static_cast<std::int64_t>(1e9 / opt.rate_hz);
   const std::int64_t t_end = opt.stop_after_s > 0 ? start + static_cast<std::int64_t>(opt.stop_after_s * 1e9) : 0;
-  dc::NodeStatusPublisher heartbeat(node, start);
-  const std::uint16_t seed = dc::crc_seed(dc::RawImu::kSignature);
-  std::uint8_t tid = 0;
-  std::uint64_t transfers = 0;
+  sim::devices::DroneCanImuNode imu({static_cast<std::uint8_t>(opt.node), opt.rate_hz}, bus, start);
   std::uint64_t late = 0;
-  std::array<std::uint8_t, dc::RawImu::kMaxBytes> payload{};
-  std::array<hal::CanFrame, 20> frames{};
   std::int64_t next = start;
   while (!stop_requested() && (t_end == 0 || next < t_end)) {
     const timespec ts{static_cast<time_t>(next / 1'000'000'000), static_cast<long>(next % 1'000'000'000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     const std::int64_t now = mono_ns();
-    dc::NodeStatus status;
-    status.mode = dc::NodeStatus::kModeOperational;
-    (void)heartbeat.poll(now, bus, status);
+    imu.heartbeat(now);
     const ProfileKey k = profile.at(now);
-    dc::RawImu m;
-    m.timestamp_usec = static_cast<std::uint64_t>(now / 1000);
-    m.integration_interval = static_cast<float>(1.0 / opt.rate_hz);
-    m.rate_gyro_latest = to_f32(core::flu_to_frd(k.omega_flu_rad_s));
-    m.accelerometer_latest = to_f32(core::flu_to_frd(k.f_flu_m_s2));
-    m.rate_gyro_integral = to_f32(core::flu_to_frd(k.omega_flu_rad_s) / opt.rate_hz);
-    m.accelerometer_integral = to_f32(core::flu_to_frd(k.f_flu_m_s2) / opt.rate_hz);
-    const std::size_t len = dc::encode(m, payload);
-    const std::size_t n = dc::encode_message_transfer({dc::kPriorityHigh, dc::RawImu::kId, node, tid}, seed,
-                                                      std::span(payload.data(), len), frames);
-    for (std::size_t i = 0; i < n; ++i) {
-      (void)bus.send(frames[i]);
-    }
-    tid = static_cast<std::uint8_t>((tid + 1U) & 0x1FU);
-    ++transfers;
+    imu.publish(now, {k.omega_flu_rad_s, k.f_flu_m_s2});
     // Fixed cadence; after a stall skip the missed ticks instead of bursting (DESIGN 6).
     next += period_ns;
     if (now - next > period_ns) {
@@ -156,7 +126,8 @@ int run_sim_imu(const SimImuOptions& opt) {
     }
   }
   bus.flush();
-  json summary = {{"raw_imu_transfers", transfers}, {"node_status", heartbeat.sent()}, {"skipped_ticks", late}};
+  json summary = {
+      {"raw_imu_transfers", imu.samples()}, {"node_status", imu.node_status_sent()}, {"skipped_ticks", late}};
   for (const auto& [key, value] : bus.stats()) {
     summary[key] = value;
   }
