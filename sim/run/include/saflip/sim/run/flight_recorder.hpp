@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 
 #include "saflip/core/mission_events.hpp"
-#include "saflip/sim/log/flight_log.hpp"
+#include "saflip/rt/log/flight_log.hpp"
 #include "saflip/sim/report/report.hpp"
 #include "saflip/sim/run/sim_clock.hpp"
 #include "saflip/sim/run/sim_runner.hpp"
@@ -23,6 +23,9 @@
 #include "saflip/sim/scoring/ground_truth.hpp"
 
 namespace saflip::sim {
+
+using rt::log::FlightLog;
+namespace foxglove = rt::log::foxglove;
 
 class FlightRecorder final : public SimObserver {
  public:
