@@ -1,4 +1,4 @@
-# libFuzzer targets for every LiDAR decoder and the capture reader (DESIGN 10). Built only with
+# libFuzzer targets for every LiDAR decoder, the capture reader and the MAVLink parser (DESIGN 10). Built only with
 # SAFLIP_FUZZ (the `ci` preset: clang with ASan + UBSan on every library already); the fuzzer
 # runtime is linked into these executables only. Each ctest entry (label `fuzz`) fuzzes for 30 s
 # starting from the committed corpus in corpus/<target>/ (read-only: new inputs go to the build
@@ -36,12 +36,28 @@ function(saflip_add_fuzzer name corpus)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus_${corpus})
   file(MAKE_DIRECTORY ${work})
+  set(seeds)  # the committed corpus, when there is one
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+    set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+  endif()
   add_test(NAME ${name}
            COMMAND ${name} -max_total_time=30 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-                   ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+                   ${work} ${seeds})
   set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 120)
 endfunction()
 
 saflip_add_fuzzer(fuzz_velodyne velodyne saflip_drivers_velodyne)
 saflip_add_fuzzer(fuzz_ouster ouster saflip_drivers_ouster)
 saflip_add_fuzzer(fuzz_pcap pcap saflip_drivers_pcap)
+
+# MAVLink: the seed corpus is not committed but written into the build tree at test time from the
+# golden frames in ../shared/data/mavlink (fixture fuzz_mavlink.seed) into its work directory.
+find_package(nlohmann_json 3 REQUIRED)
+saflip_add_fuzzer(fuzz_mavlink mavlink saflip_drivers_mavlink)
+add_executable(fuzz_mavlink_seed fuzz_mavlink_seed.cpp)
+target_link_libraries(fuzz_mavlink_seed PRIVATE saflip_drivers_mavlink nlohmann_json::nlohmann_json)
+saflip_target_defaults(fuzz_mavlink_seed)
+set(mavlink_seed ${CMAKE_CURRENT_BINARY_DIR}/corpus_mavlink)
+add_test(NAME fuzz_mavlink.seed COMMAND fuzz_mavlink_seed ${SAFLIP_SHARED_DATA}/mavlink/golden.json ${mavlink_seed})
+set_tests_properties(fuzz_mavlink.seed PROPERTIES LABELS fuzz FIXTURES_SETUP mavlink_seed TIMEOUT 60)
+set_tests_properties(fuzz_mavlink PROPERTIES FIXTURES_REQUIRED mavlink_seed)

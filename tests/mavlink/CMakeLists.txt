@@ -7,3 +7,5 @@ saflip_add_test(NAME test_mavlink_golden SOURCES test_mavlink_golden.cpp golden_
   LIBS saflip_drivers_mavlink nlohmann_json::nlohmann_json LABELS golden)
 saflip_add_test(NAME test_mavlink_codec SOURCES test_mavlink_codec.cpp
   LIBS saflip_drivers_mavlink saflip_test_support)
+saflip_add_test(NAME test_mavlink_link SOURCES test_mavlink_link.cpp
+  LIBS saflip_drivers_mavlink_link saflip_test_support util)
