@@ -23,6 +23,9 @@ set_target_properties(saflip_cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_B
 target_sources(saflip_cli PRIVATE tool/cmd_can.cpp tool/cmd_can_dump.cpp tool/cmd_can_send.cpp
                                   tool/cmd_can_sim_imu.cpp tool/cmd_can_profile.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_drivers_socketcan saflip_drivers_dronecan nlohmann_json::nlohmann_json)
+# saflip mavlink dump: the autopilot link through the firmware's MAVLink 2 codec.
+target_sources(saflip_cli PRIVATE tool/cmd_mavlink.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_drivers_mavlink saflip_drivers_net nlohmann_json::nlohmann_json)
 # saflip lidar (decode|stats): captures through the firmware's LiDAR decoders.
 target_sources(saflip_cli PRIVATE tool/cmd_lidar.cpp tool/lidar_capture.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_drivers_velodyne saflip_drivers_ouster saflip_drivers_ouster_json

@@ -15,5 +15,6 @@ void add_sim_command(CLI::App& app, int& exit_code);
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_lidar_command(CLI::App& app, int& exit_code);
 void add_can_command(CLI::App& app, int& exit_code);
+void add_mavlink_command(CLI::App& app, int& exit_code);
 
 }  // namespace saflip::tool

@@ -27,6 +27,7 @@ int run(int argc, char** argv) {
   add_plan_command(app, exit_code);
   add_lidar_command(app, exit_code);
   add_can_command(app, exit_code);
+  add_mavlink_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
