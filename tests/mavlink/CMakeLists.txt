@@ -20,3 +20,30 @@ if(TARGET saflip_cli)
   add_test(NAME saflip_mavlink_cli_exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:saflip_cli>)
   set_tests_properties(saflip_mavlink_cli_exit_codes PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# node-mavlink (npm), the independent peer: installed into the build tree at test time, pinned by
+# peer/package-lock.json (fixture mavlink_peer), as tests/sim does for @mcap/core. Other suites
+# (the firmware's end-to-end test) run peer/fake_autopilot.cjs with
+# NODE_PATH=${PROJECT_BINARY_DIR}/tests/mavlink/peer/node_modules and FIXTURES_REQUIRED mavlink_peer.
+find_program(SAFLIP_NODE_EXECUTABLE node)
+find_program(SAFLIP_NPM_EXECUTABLE npm)
+if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
+  set(peer_dir ${CMAKE_CURRENT_BINARY_DIR}/peer)
+  configure_file(peer/package.json ${peer_dir}/package.json COPYONLY)
+  configure_file(peer/package-lock.json ${peer_dir}/package-lock.json COPYONLY)
+  add_test(NAME mavlink_peer.InstallNodeMavlink
+           COMMAND ${SAFLIP_NPM_EXECUTABLE} ci --prefix ${peer_dir} --no-audit --no-fund --loglevel=error)
+  set_tests_properties(mavlink_peer.InstallNodeMavlink PROPERTIES FIXTURES_SETUP mavlink_peer LABELS unit TIMEOUT 600)
+  saflip_add_executable(NAME test_mavlink_interop SOURCES test_mavlink_interop.cpp golden_json.cpp
+    DEPENDS saflip_drivers_mavlink nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_mavlink_interop PRIVATE
+    SAFLIP_SHARED_DATA="${SAFLIP_SHARED_DATA}"
+    SAFLIP_NODE_EXECUTABLE="${SAFLIP_NODE_EXECUTABLE}"
+    SAFLIP_MAVLINK_PEER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/peer"
+    SAFLIP_MAVLINK_NODE_MODULES="${peer_dir}/node_modules"
+    SAFLIP_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_test(NAME mavlink_interop.NodeMavlinkBothWays COMMAND test_mavlink_interop)
+  set_tests_properties(mavlink_interop.NodeMavlinkBothWays PROPERTIES FIXTURES_REQUIRED mavlink_peer LABELS unit TIMEOUT 120)
+else()
+  message(WARNING "node or npm not found: the node-mavlink interoperation test is not built (toolchain/install-deps.sh installs them)")
+endif()

@@ -141,4 +141,34 @@ bool set_field(std::array<char, 50>& f, const json& v) {
   return ::testing::AssertionFailure() << "decoded \"" << got << "\", golden " << v.dump();
 }
 
+::testing::AssertionResult same_value(const json& got, const json& want) {
+  const auto fail = [&] { return ::testing::AssertionFailure() << "got " << got.dump() << ", want " << want.dump(); };
+  if (want.is_array()) {
+    const auto w = golden_array(want);
+    const auto g = got.is_array() ? golden_array(got) : std::vector<json>{};
+    if (g.size() != w.size()) {
+      return fail();
+    }
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      auto r = same_value(g[i], w[i]);
+      if (!r) {
+        return r << " at [" << i << "]";
+      }
+    }
+    return ::testing::AssertionSuccess();
+  }
+  if (want.is_string() && want.get<std::string>() != "NaN") {
+    // A 64-bit integer (as a number or a string on the other side), or text.
+    const std::string w = want.get<std::string>();
+    const std::string g = got.is_string() ? got.get<std::string>() : got.dump();
+    return g == w ? ::testing::AssertionSuccess() : fail();
+  }
+  if (!(got.is_number() || got.is_string()) || !(want.is_number() || want.is_string())) {
+    return fail();
+  }
+  const auto a = static_cast<float>(golden_number(got));
+  const auto b = static_cast<float>(golden_number(want));
+  return (std::isnan(a) && std::isnan(b)) || a == b ? ::testing::AssertionSuccess() : fail();
+}
+
 }  // namespace saflip::test::mavlink

@@ -46,6 +46,11 @@ bool set_field(std::array<float, N>& f, const nlohmann::json& v) {
   return true;
 }
 
+/// A value in golden notation from another source (the dump tool, node-mavlink) equals the
+/// golden value: numbers as float32 (NaN equal to NaN), 64-bit integers given as strings exactly,
+/// arrays element by element with "N x V" runs expanded, other strings exactly.
+::testing::AssertionResult same_value(const nlohmann::json& got, const nlohmann::json& want);
+
 /// Field equals the golden value exactly (floats as float32, NaN equal to NaN).
 ::testing::AssertionResult field_equals(float f, const nlohmann::json& v);
 ::testing::AssertionResult field_equals(const std::array<char, 50>& f, const nlohmann::json& v);

@@ -119,39 +119,6 @@ class Dump {
   std::uint16_t port_ = 0;
 };
 
-// The dump's value for a golden field equals the golden value (float32, NaN, "N x V" runs).
-::testing::AssertionResult same_value(const json& got, const json& want) {
-  if (want.is_array()) {
-    const auto w = g::golden_array(want);
-    if (!got.is_array() || got.size() != w.size()) {
-      return ::testing::AssertionFailure() << "got " << got.dump() << ", want " << want.dump();
-    }
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      auto r = same_value(got[i], w[i]);
-      if (!r) {
-        return r << " at [" << i << "]";
-      }
-    }
-    return ::testing::AssertionSuccess();
-  }
-  if (want.is_string() && want.get<std::string>() != "NaN" &&
-      want.get<std::string>().find_first_not_of("0123456789-") != std::string::npos) {
-    return got == want ? ::testing::AssertionSuccess()
-                       : ::testing::AssertionFailure() << "got " << got.dump() << ", want " << want.dump();
-  }
-  const auto a = static_cast<float>(g::golden_number(got));
-  const auto b = static_cast<float>(g::golden_number(want));
-  if (want.is_string() && want.get<std::string>() != "NaN") {  // 64-bit integers: exact
-    return got.dump() == want.get<std::string>()
-               ? ::testing::AssertionSuccess()
-               : ::testing::AssertionFailure() << "got " << got.dump() << ", want " << want.dump();
-  }
-  if ((std::isnan(a) && std::isnan(b)) || a == b) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure() << "got " << got.dump() << ", want " << want.dump();
-}
-
 std::vector<std::uint8_t> frame_bytes(mv::FrameWriter& w, const mv::Heartbeat& hb, std::uint64_t ts = 0) {
   mv::FrameBuffer buf{};
   const std::size_t n = w.write(hb, buf, ts);
@@ -216,7 +183,7 @@ TEST(MavlinkDumpCli, GivenGoldenFramesAndBadOnes_WhenDumpedAsJson_ThenEveryFrame
     EXPECT_EQ(j["fields"].size(), c["fields"].size());
     for (const auto& [name, want] : c["fields"].items()) {
       ASSERT_TRUE(j["fields"].contains(name)) << name;
-      EXPECT_TRUE(same_value(j["fields"][name], want)) << name;
+      EXPECT_TRUE(g::same_value(j["fields"][name], want)) << name;
     }
   }
   const json s = json::parse(lines[13]);
