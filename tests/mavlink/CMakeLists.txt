@@ -44,6 +44,16 @@ if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
     SAFLIP_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_test(NAME mavlink_interop.NodeMavlinkBothWays COMMAND test_mavlink_interop)
   set_tests_properties(mavlink_interop.NodeMavlinkBothWays PROPERTIES FIXTURES_REQUIRED mavlink_peer LABELS unit TIMEOUT 120)
+  # The fake autopilot other suites use, against MavlinkAutopilot (about 10 s of flying).
+  saflip_add_executable(NAME test_fake_autopilot SOURCES test_fake_autopilot.cpp
+    DEPENDS saflip_drivers_mavlink_link nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_fake_autopilot PRIVATE
+    SAFLIP_NODE_EXECUTABLE="${SAFLIP_NODE_EXECUTABLE}"
+    SAFLIP_MAVLINK_PEER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/peer"
+    SAFLIP_MAVLINK_NODE_MODULES="${peer_dir}/node_modules"
+    SAFLIP_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_test(NAME mavlink_peer.FakeAutopilotPx4AndArduPilot COMMAND test_fake_autopilot)
+  set_tests_properties(mavlink_peer.FakeAutopilotPx4AndArduPilot PROPERTIES FIXTURES_REQUIRED mavlink_peer LABELS unit TIMEOUT 120)
 else()
   message(WARNING "node or npm not found: the node-mavlink interoperation test is not built (toolchain/install-deps.sh installs them)")
 endif()

@@ -261,8 +261,11 @@ TEST_F(MavlinkLink, GivenArduPilotInGuidedWithPositionAndAttitude_WhenPaired_The
   EXPECT_NEAR(e.pose.yaw_rad(), 0.0, 1e-6);  // east is ENU yaw 0
   EXPECT_NEAR(e.v_map_m_s.x(), 0.2, 1e-6);
   EXPECT_NEAR(e.v_map_m_s.z(), 0.3, 1e-6);
-  // An attitude half a second away from the position is not paired with it.
+  // Attitudes half a second away from the position are not paired with it: the first one,
+  // replaced by the second before a position came, is counted.
   a.time_boot_ms = 5600;
+  ASSERT_TRUE(px4_.send(transport_.local_port(), a));
+  a.time_boot_ms = 5620;
   ASSERT_TRUE(px4_.send(transport_.local_port(), a));
   ASSERT_TRUE(poll_until(*ap_, [this] { return ap_->counters().pose_unpaired == 1; }));
   EXPECT_EQ(ap_->counters().poses, 1U);

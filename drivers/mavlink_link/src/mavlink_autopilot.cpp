@@ -300,8 +300,12 @@ void MavlinkAutopilot::on_local_position(const mv::Frame& f, std::int64_t t_ns) 
     ++counters_.pose_invalid;
     return;
   }
+  if (have_lpn_ && !lpn_used_) {
+    ++counters_.pose_unpaired;  // replaced before an attitude close enough in time came
+  }
   lpn_ = m;
   have_lpn_ = true;
+  lpn_used_ = false;
   try_pair(t_ns);
 }
 
@@ -313,8 +317,12 @@ void MavlinkAutopilot::on_attitude(const mv::Frame& f, std::int64_t t_ns) {
     ++counters_.pose_invalid;
     return;
   }
+  if (have_att_ && !att_used_) {
+    ++counters_.pose_unpaired;
+  }
   att_ = m;
   have_att_ = true;
+  att_used_ = false;
   try_pair(t_ns);
 }
 
@@ -326,9 +334,10 @@ void MavlinkAutopilot::try_pair(std::int64_t t_ns) {
   const std::int64_t dt_ms =
       static_cast<std::int64_t>(lpn_.time_boot_ms) - static_cast<std::int64_t>(att_.time_boot_ms);
   if (std::abs(dt_ms) * 1'000'000 > cfg_.pair_window_ns) {
-    ++counters_.pose_unpaired;
-    return;
+    return;  // the partner of the newer one may still come
   }
+  lpn_used_ = true;
+  att_used_ = true;
   hal::PoseEstimate e;
   e.t_ns = t_ns;
   e.pose.p_map_m = core::ned_to_enu(Eigen::Vector3d(lpn_.x, lpn_.y, lpn_.z));

@@ -127,7 +127,7 @@ struct LinkCounters {
   std::uint64_t poses = 0;               // estimates accepted
   std::uint64_t pose_wrong_frame = 0;    // ODOMETRY not LOCAL_NED / BODY_FRD
   std::uint64_t pose_invalid = 0;        // non-finite values, a zero quaternion, or quality -1
-  std::uint64_t pose_unpaired = 0;       // LOCAL_POSITION_NED / ATTITUDE_QUATERNION too far apart in time
+  std::uint64_t pose_unpaired = 0;  // LOCAL_POSITION_NED / ATTITUDE_QUATERNION replaced unused (no partner in time)
   std::uint64_t pose_resets = 0;
   std::uint64_t references_refused = 0;  // issued before the newest pose reset
   std::uint64_t references_invalid = 0;  // non-finite position or yaw, refused
@@ -207,8 +207,10 @@ class MavlinkAutopilot final : public hal::PoseSource,
   // ArduPilot's pair
   mavlink::LocalPositionNed lpn_{};
   bool have_lpn_ = false;
+  bool lpn_used_ = false;  // in a published estimate
   mavlink::AttitudeQuaternion att_{};
   bool have_att_ = false;
+  bool att_used_ = false;
 
   hal::Reference reference_{};
   bool have_reference_ = false;
