@@ -24,6 +24,9 @@ target_sources(saflip_cli PRIVATE tool/cmd_can.cpp tool/cmd_can_dump.cpp tool/cm
                                   tool/cmd_can_sim_imu.cpp tool/cmd_can_profile.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_drivers_socketcan saflip_drivers_dronecan saflip_sim_devices
                                          nlohmann_json::nlohmann_json)
+# saflip mavlink dump: the autopilot link through the firmware's MAVLink 2 codec.
+target_sources(saflip_cli PRIVATE tool/cmd_mavlink.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_drivers_mavlink saflip_drivers_net nlohmann_json::nlohmann_json)
 # saflip lidar (decode|stats): captures through the firmware's LiDAR decoders.
 target_sources(saflip_cli PRIVATE tool/cmd_lidar.cpp tool/lidar_capture.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_drivers_velodyne saflip_drivers_ouster saflip_drivers_ouster_json
