@@ -59,6 +59,8 @@ const char* to_string(EventReason r) {
       return "return blocked";
     case EventReason::kOperatorAbort:
       return "operator abort";
+    case EventReason::kCommandedReturn:
+      return "commanded return";
   }
   return "unknown";
 }
@@ -112,6 +114,22 @@ void Mission::abort(std::int64_t t_ns) {
   transition(MissionState::kAbort, EventReason::kOperatorAbort, t_ns);
   out_.has_reference = false;
   out_.reference_count = 0;
+}
+
+bool Mission::command_return(std::int64_t t_ns) {
+  const bool flying = state_ == MissionState::kTransit || state_ == MissionState::kInspect ||
+                      (state_ == MissionState::kHold && resume_state_ != MissionState::kReturn);
+  if (!flying) {
+    return false;
+  }
+  return_direct_ = false;
+  new_target();
+  transition(MissionState::kReturn, EventReason::kCommandedReturn, t_ns);
+  return true;
+}
+
+void Mission::shift_clock(std::int64_t dt_ns) {
+  hold_since_ns_ += dt_ns;
 }
 
 void Mission::emit(EventReason reason, std::int64_t t_ns) {

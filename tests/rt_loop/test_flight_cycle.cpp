@@ -27,16 +27,24 @@ class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::R
     out.t_ns = now_ns;
     out.pose = pose_.to_pose();
     out.valid = true;
+    out.reset_epoch = epoch;
     return true;
   }
   bool send(const saflip::hal::Reference& ref) override {
-    pose_ = ref.pose;
+    if (follow) {
+      pose_ = ref.pose;
+    }
+    last = ref;
     ++sent;
     return true;
   }
   [[nodiscard]] const ViewPose& pose() const { return pose_; }
+  void move_to(const ViewPose& p) { pose_ = p; }
   std::int64_t now_ns = 0;
   std::uint64_t sent = 0;
+  std::uint32_t epoch = 0;
+  bool follow = true;  // false: the autopilot ignores references (not in the companion's mode)
+  saflip::hal::Reference last{};
 
  private:
   ViewPose pose_;
@@ -244,6 +252,136 @@ TEST(FlightCycle, GivenInspecting_WhenLidarFallsSilent_ThenHoldThenReturnAfterTi
   }
   EXPECT_TRUE(held);
   EXPECT_EQ(rig.cycle.state(), MissionState::kReturn);
+}
+
+TEST(FlightCycle, GivenInspecting_WhenPausedAndFlownElsewhere_ThenHoldsAtCurrentPoseAndResumesSameLandmark) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  ASSERT_EQ(rig.cycle.state(), MissionState::kInspect);
+  const std::uint32_t landmark = rig.cycle.planner().mission().landmark();
+  rig.cycle.pause(rig.t_ns);
+  rig.vehicle.follow = false;
+  // The pilot flies 8 m back from the wall: the hold follows the vehicle, flagged as a hold.
+  const ViewPose elsewhere{rig.vehicle.pose().p_map_m + Eigen::Vector3d(-8.0, 0.0, 0.0), 0.0};
+  rig.vehicle.move_to(elsewhere);
+  for (int i = 0; i < 200; ++i) {  // 4 s: longer than no timeout would allow without the pause
+    rig.step();
+    ASSERT_TRUE(rig.vehicle.last.hold);
+    ASSERT_TRUE(rig.vehicle.last.pose.p_map_m.isApprox(elsewhere.p_map_m));
+    ASSERT_FALSE(rig.cycle.last_frame().reached);  // a hold is never a capture
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kInspect);
+  EXPECT_EQ(rig.cycle.planner().mission().landmark(), landmark);
+  EXPECT_TRUE(rig.cycle.last_frame().paused);
+  // Control comes back: a fresh plan from where the vehicle is, same landmark, flown to the end.
+  rig.vehicle.follow = true;
+  rig.cycle.resume(rig.t_ns);
+  rig.step();
+  EXPECT_FALSE(rig.cycle.last_frame().paused);
+  EXPECT_TRUE(rig.cycle.last_frame().planned);
+  EXPECT_FALSE(rig.vehicle.last.hold);
+  EXPECT_EQ(rig.cycle.planner().mission().landmark(), landmark);
+  for (int i = 0; i < 3000 && rig.cycle.state() != MissionState::kDone; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kDone);
+}
+
+TEST(FlightCycle, GivenIdle_WhenPaused_ThenMissionDoesNotStartUntilResumed) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  rig.cycle.pause(rig.t_ns);
+  for (int i = 0; i < 50; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kIdle);
+  rig.cycle.resume(rig.t_ns);
+  rig.step();
+  EXPECT_NE(rig.cycle.state(), MissionState::kIdle);
+}
+
+TEST(FlightCycle, GivenHolding_WhenPausedLongerThanHoldTimeout_ThenPausedTimeDoesNotCount) {
+  Rig rig;
+  rig.params.safety.hold_timeout_ns = 2'000'000'000;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  rig.imu.silent = true;
+  while (rig.cycle.state() != MissionState::kHold) {
+    rig.step();
+  }
+  rig.cycle.pause(rig.t_ns);
+  for (int i = 0; i < 250; ++i) {  // 5 s paused
+    rig.step();
+  }
+  rig.imu.silent = false;
+  rig.cycle.resume(rig.t_ns);
+  for (int i = 0; i < 10 && rig.cycle.state() == MissionState::kHold; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kInspect);
+}
+
+TEST(FlightCycle, GivenInspecting_WhenPoseResets_ThenOldReferenceNotSentAndReplanned) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  const ViewPose before_reference = rig.cycle.last_frame().reference;
+  // The estimator jumps 3 m: the cycle holds at the new estimate instead of the old plan.
+  rig.vehicle.epoch = 1;
+  rig.vehicle.follow = false;
+  const ViewPose jumped{rig.vehicle.pose().p_map_m + Eigen::Vector3d(0.0, 3.0, 0.0), 0.0};
+  rig.vehicle.move_to(jumped);
+  rig.lidar.silent = true;  // no new scan yet
+  rig.step();
+  EXPECT_TRUE(rig.cycle.last_frame().pose_reset);
+  EXPECT_EQ(rig.cycle.health().pose_resets, 1U);
+  EXPECT_TRUE(rig.vehicle.last.hold);
+  EXPECT_TRUE(rig.vehicle.last.pose.p_map_m.isApprox(jumped.p_map_m));
+  EXPECT_FALSE(rig.vehicle.last.pose.p_map_m.isApprox(before_reference.p_map_m));
+  // The next scan is planned on at once.
+  rig.lidar.silent = false;
+  rig.vehicle.follow = true;
+  rig.step();
+  EXPECT_TRUE(rig.cycle.last_frame().planned);
+  EXPECT_FALSE(rig.vehicle.last.hold);
+}
+
+TEST(FlightCycle, GivenInspecting_WhenReturnCommanded_ThenReturnsHome) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  ASSERT_TRUE(rig.cycle.command_return(rig.t_ns));
+  EXPECT_EQ(rig.cycle.state(), MissionState::kReturn);
+  EXPECT_FALSE(rig.cycle.command_return(rig.t_ns));  // already returning
+  const auto events = rig.drain_events();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().reason, saflip::core::EventReason::kCommandedReturn);
+  for (int i = 0; i < 3000 && rig.cycle.state() != MissionState::kDone; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kDone);
+}
+
+TEST(FlightCycle, GivenNoImuRequired_WhenImuSilent_ThenNoHold) {
+  Rig rig;
+  saflip::rt::CycleConfig cfg;
+  cfg.imu_required = false;
+  rig.imu.silent = true;
+  ASSERT_TRUE(rig.cycle.init(cfg, rig.params, rig.route, rig.io));
+  for (int i = 0; i < 300; ++i) {
+    rig.step();
+    ASSERT_NE(rig.cycle.state(), MissionState::kHold);
+  }
+  EXPECT_NE(rig.cycle.state(), MissionState::kIdle);
 }
 
 TEST(FlightCycle, GivenStartedMission_WhenStepped_ThenNoAllocationNoPageFault) {

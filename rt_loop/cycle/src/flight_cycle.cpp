@@ -35,6 +35,8 @@ bool FlightCycle::init(const CycleConfig& cfg, const core::PlannerParams& params
   }
   times_ = {kNever, kNever, kNever};
   have_pose_ = have_scan_ = scan_pending_ = has_reference_ = false;
+  reference_is_view_ = need_plan_ = paused_ = false;
+  pose_resets_ = 0;
   cycle_ = 0;
   reference_send_failures_ = 0;
   return true;
@@ -45,11 +47,57 @@ bool FlightCycle::start(std::int64_t now_ns) {
     return false;
   }
   const core::ViewPose vehicle{pose_.pose.p_map_m, pose_.pose.yaw_rad()};
-  return planner_->mission().start(now_ns, vehicle);
+  const bool ok = planner_->mission().start(now_ns, vehicle);
+  flush_command_events();
+  return ok;
 }
 
 void FlightCycle::abort(std::int64_t now_ns) {
   planner_->mission().abort(now_ns);
+  flush_command_events();
+}
+
+void FlightCycle::flush_command_events() {
+  // A command between steps: its event goes to the ring now, since step() clears the buffer first.
+  drain_events();
+  planner_->mission().events().clear();
+}
+
+bool FlightCycle::command_return(std::int64_t now_ns) {
+  if (!planner_->mission().command_return(now_ns)) {
+    return false;
+  }
+  flush_command_events();
+  hold_at_vehicle();
+  return true;
+}
+
+void FlightCycle::pause(std::int64_t now_ns) {
+  if (paused_) {
+    return;
+  }
+  paused_ = true;
+  paused_since_ns_ = now_ns;
+  hold_at_vehicle();
+}
+
+void FlightCycle::resume(std::int64_t now_ns) {
+  if (!paused_) {
+    return;
+  }
+  paused_ = false;
+  planner_->mission().shift_clock(now_ns - paused_since_ns_);
+  hold_at_vehicle();
+}
+
+void FlightCycle::hold_at_vehicle() {
+  // Until the next plan: hover where the vehicle is now, and plan on the next scan.
+  need_plan_ = true;
+  if (have_pose_) {
+    has_reference_ = true;
+    reference_is_view_ = false;
+    reference_ = core::ViewPose{pose_.pose.p_map_m, pose_.pose.yaw_rad()};
+  }
 }
 
 void FlightCycle::plan_on_scan(const core::MissionInput& in) {
@@ -63,6 +111,7 @@ void FlightCycle::plan_on_scan(const core::MissionInput& in) {
   view.T_map_sensor = T_map_sensor_planned_;
   const core::MissionOutput& out = planner_->cycle(view, in);
   scan_pending_ = false;
+  need_plan_ = false;
   frame_.planned = true;
   publish(in.t_ns, out);
 }
@@ -80,8 +129,14 @@ void FlightCycle::publish(std::int64_t now_ns, const core::MissionOutput& out) {
   const bool new_reference =
       out.has_reference && (!has_reference_ || !out.reference.p_map_m.isApprox(reference_.p_map_m, 0.0) ||
                             out.reference.yaw_rad != reference_.yaw_rad);
-  has_reference_ = out.has_reference;
+  if (!out.has_reference && need_plan_ && has_reference_) {
+    // Mission without a reference of its own yet (e.g. RETURN just commanded, its first plan still
+    // to come): keep the cycle's own hold.
+  } else {
+    has_reference_ = out.has_reference;
+  }
   if (out.has_reference) {
+    reference_is_view_ = true;
     reference_ = out.reference;
     if (new_reference) {
       reference_t_ns_ = now_ns;
@@ -96,13 +151,12 @@ void FlightCycle::publish(std::int64_t now_ns, const core::MissionOutput& out) {
 }
 
 void FlightCycle::drain_events() {
-  core::EventBuffer& events = planner_->mission().events();
+  // The buffer is cleared at the start of the next step, so cycle_events() can read it until then.
   if (io_.events != nullptr) {
-    for (const core::MissionEvent& e : events.events()) {
+    for (const core::MissionEvent& e : planner_->mission().events().events()) {
       io_.events->try_push(e);
     }
   }
-  events.clear();
 }
 
 void FlightCycle::step(std::int64_t now_ns) {
@@ -110,17 +164,32 @@ void FlightCycle::step(std::int64_t now_ns) {
   const core::SafetyParams& safety = planner_->params().safety;
   frame_.planned = false;
   frame_.reached = false;
+  frame_.pose_reset = false;
+  planner_->mission().events().clear();
 
   // Sensors: everything that arrived since the last cycle.
   const std::size_t n_imu = io_.imu->poll(now_ns, imu_batch_);
   if (n_imu > 0) {
     times_.imu_t_ns = imu_batch_[n_imu - 1].t_ns;
   }
+  if (!cfg_.imu_required) {
+    times_.imu_t_ns = now_ns;
+  }
   hal::PoseEstimate pe;
   if (io_.pose->latest(pe) && pe.valid) {
+    const bool reset = have_pose_ && pe.reset_epoch != pose_.reset_epoch;
     pose_ = pe;
     have_pose_ = true;
     times_.pose_t_ns = pe.t_ns;
+    if (reset) {
+      // The estimator jumped: what was planned or placed with the old estimate is not sent.
+      ++pose_resets_;
+      frame_.pose_reset = true;
+      scan_pending_ = false;
+      if (has_reference_) {
+        hold_at_vehicle();
+      }
+    }
   }
   hal::LidarScan& incoming = scans_[incoming_];
   if (io_.lidar->poll(incoming) == hal::LidarPoll::kScan && incoming.size() > 0) {
@@ -132,14 +201,21 @@ void FlightCycle::step(std::int64_t now_ns) {
     T_map_sensor_scan_ = pose_.pose.transform() * cfg_.T_base_sensor;
   }
 
-  if (have_pose_) {
+  if (have_pose_ && paused_) {
+    // Paused: hover wherever the vehicle is now (the autopilot may have been flown elsewhere).
+    reference_ = core::ViewPose{pose_.pose.p_map_m, pose_.pose.yaw_rad()};
+    has_reference_ = true;
+    reference_is_view_ = false;
+    need_plan_ = true;
+    frame_.vehicle = reference_;
+  } else if (have_pose_) {
     const core::ViewPose vehicle{pose_.pose.p_map_m, pose_.pose.yaw_rad()};
     const core::MissionInput in{now_ns, vehicle, times_};
     core::Mission& mission = planner_->mission();
     if (mission.state() == core::MissionState::kIdle && cfg_.auto_start && have_scan_) {
       mission.start(now_ns, vehicle);
     }
-    if (has_reference_) {
+    if (has_reference_ && reference_is_view_) {
       const double dist_m = (vehicle.p_map_m - reference_.p_map_m).norm();
       const double dyaw_rad = std::abs(core::wrap_pi(vehicle.yaw_rad - reference_.yaw_rad));
       if (dist_m <= cfg_.reach_position_m && dyaw_rad <= cfg_.reach_yaw_rad &&
@@ -152,7 +228,8 @@ void FlightCycle::step(std::int64_t now_ns) {
     const bool stale = core::check_staleness(now_ns, times_, safety) != core::StaleSensor::kNone;
     const bool timed_out = has_reference_ && now_ns - reference_t_ns_ > cfg_.replan_timeout_ns;
     if (is_flying(state)) {
-      const bool want_plan = !has_reference_ || frame_.reached || timed_out || state == core::MissionState::kHold;
+      const bool want_plan =
+          !has_reference_ || need_plan_ || frame_.reached || timed_out || state == core::MissionState::kHold;
       if (scan_pending_ && want_plan && !stale) {
         plan_on_scan(in);
       } else if (stale || state == core::MissionState::kHold) {
@@ -165,8 +242,8 @@ void FlightCycle::step(std::int64_t now_ns) {
   // Reference out: every cycle, so the autopilot's offboard stream never lapses.
   const core::MissionState state = planner_->mission().state();
   if (has_reference_) {
-    const bool hold =
-        state == core::MissionState::kHold || state == core::MissionState::kDone || state == core::MissionState::kAbort;
+    const bool hold = !reference_is_view_ || state == core::MissionState::kHold || state == core::MissionState::kDone ||
+                      state == core::MissionState::kAbort;
     if (!io_.reference->send(hal::Reference{now_ns, reference_, hold})) {
       ++reference_send_failures_;
     }
@@ -189,6 +266,7 @@ void FlightCycle::step(std::int64_t now_ns) {
   h.planner_refused_scans = planner_->refused_scans();
   h.reference_send_failures = reference_send_failures_;
   h.telemetry_dropped = io_.telemetry != nullptr ? io_.telemetry->dropped() : 0;
+  h.pose_resets = pose_resets_;
 
   frame_.t_ns = now_ns;
   frame_.cycle = cycle_;
@@ -198,6 +276,7 @@ void FlightCycle::step(std::int64_t now_ns) {
   frame_.has_reference = has_reference_;
   frame_.reference = reference_;
   frame_.scan_sequence = scans_[planned_].meta.sequence;
+  frame_.paused = paused_;
   if (io_.telemetry != nullptr) {
     io_.telemetry->try_push(frame_);
   }

@@ -85,6 +85,14 @@ class Mission {
   bool start(std::int64_t t_ns, const ViewPose& vehicle);
   /// Any state but DONE -> ABORT.
   void abort(std::int64_t t_ns);
+  /// TRANSIT, INSPECT or a HOLD that did not interrupt RETURN -> RETURN (reason kCommandedReturn):
+  /// the flight software's failsafe when it loses the autopilot's heartbeat. False elsewhere
+  /// (already returning, DONE, ABORT, IDLE). O(1).
+  bool command_return(std::int64_t t_ns);
+  /// Moves the mission's own clock (the hold start) forward by dt_ns: the flight software paused
+  /// the mission for dt_ns (the autopilot had taken control) and that time must not count toward
+  /// hold_timeout. O(1).
+  void shift_clock(std::int64_t dt_ns);
   /// Back to IDLE, events kept (tests and benchmarks re-run a mission).
   void reset();
 

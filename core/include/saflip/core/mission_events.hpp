@@ -31,6 +31,7 @@ enum class EventReason : std::uint8_t {
   kNoSurfaceReturn,       // HOLD -> RETURN (on_no_surface: return)
   kReturnBlocked,         // HOLD (interrupting RETURN) timed out -> ABORT
   kOperatorAbort,         // -> ABORT
+  kCommandedReturn,       // -> RETURN: the flight software's own failsafe (autopilot link lost)
 };
 [[nodiscard]] const char* to_string(EventReason r);
 

@@ -15,11 +15,22 @@
 // runs on the last scan's indexes whenever a sensor goes stale or it is holding, so HOLD, resume
 // and the hold timeout never wait for a scan.
 //
+// Paused (the autopilot has not handed control over, or its link is lost): the cycle keeps taking
+// sensor data but the mission does not run; the reference is a hold at the vehicle's current pose,
+// renewed every cycle, so whenever the autopilot does switch to the companion's mode it holds where
+// it is instead of flying to a stale target. resume() continues the mission where it stopped (same
+// state, same landmark) with a fresh plan; the paused time does not count toward hold_timeout.
+//
+// Pose reset (PoseEstimate::reset_epoch changes): the estimator jumped, so the reference and any
+// scan placed with the old estimate are dropped; the cycle holds at the new pose and replans on the
+// next scan.
+//
 // Threading: one thread (the real-time one). init() allocates; step() does not (guard-tested).
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 
 #include "saflip/core/planner.hpp"
 #include "saflip/hal/imu.hpp"
@@ -37,7 +48,10 @@ struct CycleConfig {
   double reach_position_m = 0.25;
   double reach_yaw_rad = core::deg_to_rad(2.5);
   std::int64_t replan_timeout_ns = 20'000'000'000;
-  bool auto_start = true;  // start the mission once a pose and a scan have arrived
+  bool auto_start = true;  // start the mission once a pose and a scan have arrived (and not paused)
+  // False when the vehicle carries no IMU for saflip (configuration `imu: none`): the IMU is then
+  // not a staleness input. Everything else (DESIGN 4.5) still holds.
+  bool imu_required = true;
 };
 
 /// Health of the flight software as one cycle saw it.
@@ -52,6 +66,7 @@ struct Health {
   std::uint32_t planner_refused_scans = 0;
   std::uint64_t reference_send_failures = 0;
   std::uint64_t telemetry_dropped = 0;
+  std::uint64_t pose_resets = 0;  // reset_epoch changes seen
 };
 
 /// What one cycle hands to the non-real-time side. A fixed-size value: copying never allocates.
@@ -67,6 +82,8 @@ struct TelemetryFrame {
   bool planned = false;           // the planner ran on a new scan this cycle
   bool reached = false;           // the previous reference was reached this cycle
   core::ViewPose reached_pose{};  // that reference (a capture candidate)
+  bool paused = false;            // the mission is paused (autopilot not in the companion's mode)
+  bool pose_reset = false;        // the pose estimate's reset epoch changed this cycle
   std::uint64_t scan_sequence = 0;
   std::uint32_t horizon_count = 0;
   std::array<core::ViewPose, core::kMaxHorizon> horizon{};
@@ -103,6 +120,24 @@ class FlightCycle {
   /// Operator commands, from the same thread.
   bool start(std::int64_t now_ns);
   void abort(std::int64_t now_ns);
+  /// The flight software's failsafe: the mission flies home (core::Mission::command_return) with
+  /// a fresh plan; false when it cannot (not flying, or already returning). O(1).
+  bool command_return(std::int64_t now_ns);
+
+  /// Stops the mission where it is; the next steps stream a hold at the current pose. Idempotent.
+  /// O(1).
+  void pause(std::int64_t now_ns);
+  /// Continues the paused mission where it stopped, from a fresh plan. Idempotent. O(1).
+  void resume(std::int64_t now_ns);
+  [[nodiscard]] bool paused() const { return paused_; }
+
+  /// The mission events of the last step (also pushed into CycleIo::events; events of commands
+  /// between steps go to the ring only). Valid until the next step.
+  [[nodiscard]] std::span<const core::MissionEvent> cycle_events() const {
+    return planner_->mission().events().events();
+  }
+  /// The newest pose estimate the cycle took (valid once last_frame().have_pose).
+  [[nodiscard]] const hal::PoseEstimate& pose() const { return pose_; }
 
   [[nodiscard]] const core::Planner& planner() const { return *planner_; }
   [[nodiscard]] core::MissionState state() const { return planner_->mission().state(); }
@@ -118,6 +153,8 @@ class FlightCycle {
   void update_on_last_scan(const core::MissionInput& in);
   void publish(std::int64_t now_ns, const core::MissionOutput& out);
   void drain_events();
+  void flush_command_events();
+  void hold_at_vehicle();
 
   CycleConfig cfg_{};
   CycleIo io_{};
@@ -136,6 +173,13 @@ class FlightCycle {
   core::Transform T_map_sensor_planned_ = core::Transform::Identity();  // the planned scan's
   core::SensorTimes times_{};
   bool has_reference_ = false;
+  // False when reference_ is a hold the cycle made itself (paused, pose reset, commanded return
+  // before its first plan): it is not a view pose and reaching it is no capture.
+  bool reference_is_view_ = false;
+  bool need_plan_ = false;  // plan on the next scan even though the reference is not reached
+  bool paused_ = false;
+  std::int64_t paused_since_ns_ = 0;
+  std::uint64_t pose_resets_ = 0;
   core::ViewPose reference_{};
   std::int64_t reference_t_ns_ = 0;
   std::uint64_t cycle_ = 0;
