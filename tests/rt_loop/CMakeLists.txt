@@ -1,2 +1,3 @@
 saflip_add_test(NAME test_spsc_ring SOURCES test_spsc_ring.cpp LIBS saflip_rt_telemetry saflip_test_support)
 saflip_add_test(NAME test_flight_cycle SOURCES test_flight_cycle.cpp LIBS saflip_rt_cycle saflip_test_support)
+saflip_add_test(NAME test_flight_app SOURCES test_flight_app.cpp LIBS saflip_rt_app saflip_test_support)

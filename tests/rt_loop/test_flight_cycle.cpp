@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "cycle_fakes.hpp"
 #include "saflip/rt/flight_cycle.hpp"
 #include "saflip/test/alloc_guard.hpp"
 
@@ -16,109 +17,10 @@ namespace {
 
 using saflip::core::MissionState;
 using saflip::core::ViewPose;
-
-constexpr double kWallX = 25.0;
-
-// An ideal autopilot: the pose is wherever the last reference said.
-class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::ReferenceSink {
- public:
-  explicit IdealVehicle(const ViewPose& start) : pose_(start) {}
-  bool latest(saflip::hal::PoseEstimate& out) override {
-    out.t_ns = now_ns;
-    out.pose = pose_.to_pose();
-    out.valid = true;
-    out.reset_epoch = epoch;
-    return true;
-  }
-  bool send(const saflip::hal::Reference& ref) override {
-    if (follow) {
-      pose_ = ref.pose;
-    }
-    last = ref;
-    ++sent;
-    return true;
-  }
-  [[nodiscard]] const ViewPose& pose() const { return pose_; }
-  void move_to(const ViewPose& p) { pose_ = p; }
-  std::int64_t now_ns = 0;
-  std::uint64_t sent = 0;
-  std::uint32_t epoch = 0;
-  bool follow = true;  // false: the autopilot ignores references (not in the companion's mode)
-  saflip::hal::Reference last{};
-
- private:
-  ViewPose pose_;
-};
-
-// A 32 x 720 LiDAR at base_link that sees the plane wall x = kWallX, a new scan every poll.
-class WallLidar final : public saflip::hal::LidarSource {
- public:
-  explicit WallLidar(const IdealVehicle& v) : vehicle_(v) { scan_.init(kRings, kColumns); }
-  saflip::hal::LidarPoll poll(saflip::hal::LidarScan& out) override {
-    const ViewPose& p = vehicle_.pose();
-    scan_.reset(kRings);
-    scan_.set_invalid_grid(kColumns);
-    for (std::uint32_t c = 0; c < kColumns; ++c) {
-      const double az = 2.0 * std::numbers::pi * c / kColumns;
-      for (std::uint32_t r = 0; r < kRings; ++r) {
-        const double el = (-30.0 + 60.0 * r / (kRings - 1)) * std::numbers::pi / 180.0;
-        const Eigen::Vector3d d_base(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-        const Eigen::Vector3d d_map = saflip::core::quat_from_yaw(p.yaw_rad) * d_base;
-        if (d_map.x() <= 1e-6) {
-          continue;
-        }
-        const double range = (kWallX - p.p_map_m.x()) / d_map.x();
-        if (range > 0.0 && range < 120.0) {
-          scan_.set_point(scan_.index(r, c), (range * d_base).cast<float>(), static_cast<float>(range), 100, 0);
-        }
-      }
-    }
-    scan_.meta.t_ns = vehicle_.now_ns;
-    scan_.meta.complete = true;
-    scan_.meta.sequence = seq_++;
-    ++counters_.scans_complete;
-    if (silent) {
-      return saflip::hal::LidarPoll::kNothing;
-    }
-    out.copy_from(scan_);
-    return saflip::hal::LidarPoll::kScan;
-  }
-  [[nodiscard]] const saflip::hal::LidarCounters& counters() const override { return counters_; }
-  [[nodiscard]] std::uint32_t rings() const override { return kRings; }
-  [[nodiscard]] std::uint32_t max_columns() const override { return kColumns; }
-  bool silent = false;
-
- private:
-  static constexpr std::uint32_t kRings = 32;
-  static constexpr std::uint32_t kColumns = 720;
-  const IdealVehicle& vehicle_;
-  saflip::hal::LidarScan scan_;
-  saflip::hal::LidarCounters counters_;
-  std::uint64_t seq_ = 0;
-};
-
-class SteadyImu final : public saflip::hal::ImuSource {
- public:
-  std::size_t poll(std::int64_t now_ns, std::span<saflip::hal::ImuSample> out) override {
-    if (silent || out.empty()) {
-      return 0;
-    }
-    out[0] = saflip::hal::ImuSample{};
-    out[0].t_ns = now_ns;
-    out[0].f_flu_m_s2 = {0.0, 0.0, 9.81};
-    last_ = now_ns;
-    ++samples_;
-    return 1;
-  }
-  [[nodiscard]] saflip::hal::ImuStatus status(std::int64_t /*now_ns*/) const override {
-    return {saflip::hal::ImuHealth::kOk, last_, samples_, 0};
-  }
-  bool silent = false;
-
- private:
-  std::int64_t last_ = 0;
-  std::uint64_t samples_ = 0;
-};
+using saflip::test::IdealVehicle;
+using saflip::test::kWallX;
+using saflip::test::SteadyImu;
+using saflip::test::WallLidar;
 
 struct Rig {
   Rig() : vehicle(ViewPose{{0.0, 0.0, 10.0}, 0.0}), lidar(vehicle) {
