@@ -1,0 +1,9 @@
+# rt_loop/fw: saflip-fw, the firmware program (DESIGN 6, issue 10), and its configuration loader
+# (config/). saflip-fw wires the Linux drivers, the MonotonicClock, the executive and the flight
+# application; it must not link sim/ (checked below).
+saflip_add_subdirectories()
+
+find_package(CLI11 CONFIG REQUIRED)
+saflip_add_executable(NAME saflip_fw OUTPUT_NAME saflip-fw
+  SOURCES src/main.cpp src/firmware.cpp
+  DEPENDS saflip_fw_config CLI11::CLI11)

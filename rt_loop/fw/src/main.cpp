@@ -1,0 +1,54 @@
+// saflip-fw: the firmware program (DESIGN 1, 6; issue 10).
+//
+//   saflip-fw --config FILE [--mission FILE] [--log-dir DIR] [--check]
+//
+// Exit codes: 0 mission done or stopped by SIGINT / SIGTERM; 1 a runtime failure (a device that
+// cannot be opened, a mission that ended in ABORT); 2 bad input (flags, configuration, mission),
+// with a message naming the file, line and key.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "firmware.hpp"
+#include "saflip/fw/fw_config.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"saflip-fw: the flight software of the Surface Adaptive First-Look Inspection Planner"};
+  std::string config_path;
+  std::string mission_path;
+  std::string log_dir;
+  bool check = false;
+  app.add_option("--config", config_path, "configuration file (YAML, version 1; see deploy/saflip.yaml)")->required();
+  app.add_option("--mission", mission_path, "mission file: replaces the configuration's mission_file");
+  app.add_option("--log-dir", log_dir, "folder for the flight log and captures.csv: replaces log_dir");
+  app.add_flag("--check", check, "validate the configuration and the mission, open no device, and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // bad flags are bad input
+  }
+  saflip::fw::FwConfig cfg;
+  std::string error;
+  if (!saflip::fw::load_fw_config(config_path, mission_path, log_dir, cfg, error)) {
+    std::fprintf(stderr, "saflip-fw: %s\n", error.c_str());
+    return 2;
+  }
+  for (const std::string& w : cfg.warnings) {
+    std::fprintf(stderr, "saflip-fw: warning: %s\n", w.c_str());
+  }
+  if (check) {
+    std::printf("saflip-fw: %s: configuration ok; mission from %s: %u waypoints\n", config_path.c_str(),
+                cfg.mission_source.c_str(), cfg.mission.route.count);
+    return 0;
+  }
+  try {
+    return saflip::fw::run_firmware(cfg);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "saflip-fw: runtime failure: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,79 @@
+# saflip-fw (issue 10): --check on the shipped example and on bad configurations, and its link
+# closure. Each bad configuration in bad/ is one ctest: exit code 2 and a message naming the file,
+# the line and the key (the key is in the file's first comment line).
+set(fw_check ${CMAKE_CURRENT_SOURCE_DIR}/check_config.cmake)
+
+add_test(NAME fw.check.example
+         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+                 -DEXPECT_RC=0 -P ${fw_check})
+add_test(NAME fw.check.example_with_sim_mission
+         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+                 "-DEXTRA=--mission;${PROJECT_SOURCE_DIR}/sim/missions/demo_pit.yaml" -DEXPECT_RC=0 -P ${fw_check})
+file(GLOB bad_configs ${CMAKE_CURRENT_SOURCE_DIR}/bad/*.yaml)
+foreach(config ${bad_configs})
+  get_filename_component(name ${config} NAME_WE)
+  file(STRINGS ${config} first LIMIT_COUNT 1)
+  if(NOT first MATCHES "naming key '([^']+)'")
+    continue()  # a helper file (bad_mission.yaml), not a case
+  endif()
+  set(key ${CMAKE_MATCH_1})
+  set(message_file ${name}.yaml)
+  if(first MATCHES "in ([a-z_]+\\.yaml)")
+    set(message_file ${CMAKE_MATCH_1})
+  endif()
+  add_test(NAME fw.check.bad.${name}
+           COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${config} -DEXPECT_RC=2
+                   -DKEY=${key} -DMESSAGE_FILE=${message_file} -P ${fw_check})
+  set_tests_properties(fw.check.bad.${name} PROPERTIES LABELS "fw;unit")
+endforeach()
+set_tests_properties(fw.check.example fw.check.example_with_sim_mission PROPERTIES LABELS "fw;unit")
+
+# Flags and files that are not there: exit code 2 (a message naming the flag or the file).
+add_test(NAME fw.check.bad_flag
+         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+                 -DEXTRA=--no-such-flag -DEXPECT_RC=2 -DNEEDLE=no-such-flag -P ${fw_check})
+add_test(NAME fw.check.missing_config
+         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${CMAKE_CURRENT_BINARY_DIR}/none.yaml
+                 -DEXPECT_RC=2 -DNEEDLE=none.yaml -P ${fw_check})
+add_test(NAME fw.check.missing_mission
+         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+                 "-DEXTRA=--mission;${CMAKE_CURRENT_BINARY_DIR}/no_mission.yaml" -DEXPECT_RC=2 -DNEEDLE=no_mission.yaml
+                 -P ${fw_check})
+set_tests_properties(fw.check.bad_flag fw.check.missing_config fw.check.missing_mission PROPERTIES LABELS "fw;unit")
+
+# The link closure of saflip-fw (direct and interface dependencies, recursively).
+function(saflip_link_closure target out)
+  set(seen "")
+  set(todo ${target})
+  while(todo)
+    list(POP_FRONT todo t)
+    if(t IN_LIST seen OR NOT TARGET ${t})
+      continue()
+    endif()
+    get_target_property(aliased ${t} ALIASED_TARGET)
+    if(aliased)
+      set(t ${aliased})
+    endif()
+    list(APPEND seen ${t})
+    get_target_property(type ${t} TYPE)
+    set(deps "")
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      get_target_property(direct ${t} LINK_LIBRARIES)
+      if(direct)
+        list(APPEND deps ${direct})
+      endif()
+    endif()
+    get_target_property(iface ${t} INTERFACE_LINK_LIBRARIES)
+    if(iface)
+      list(APPEND deps ${iface})
+    endif()
+    foreach(d ${deps})
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" d "${d}")
+      list(APPEND todo ${d})
+    endforeach()
+  endwhile()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+saflip_link_closure(saflip_fw fw_closure)
+add_test(NAME fw.no_sim_link COMMAND ${CMAKE_COMMAND} "-DLIBS=${fw_closure}" -P ${CMAKE_CURRENT_SOURCE_DIR}/no_sim_link.cmake)
+set_tests_properties(fw.no_sim_link PROPERTIES LABELS "fw;unit")

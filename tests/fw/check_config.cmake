@@ -1,0 +1,20 @@
+# saflip-fw --check on one configuration: EXPECT_RC 0 (the shipped example) or 2 with a message
+cmake_policy(SET CMP0057 NEW)
+# naming MESSAGE_FILE, a line and KEY (DESIGN 11); or, for flags and missing files, 2 and NEEDLE.
+execute_process(COMMAND ${SAFLIP_FW} --config ${CONFIG} --check ${EXTRA}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL EXPECT_RC)
+  message(FATAL_ERROR "expected exit code ${EXPECT_RC}, got ${rc}: ${out}${err}")
+endif()
+if(EXPECT_RC EQUAL 2 AND DEFINED NEEDLE)
+  if(NOT "${out}${err}" MATCHES "${NEEDLE}")
+    message(FATAL_ERROR "message does not name ${NEEDLE}: ${out}${err}")
+  endif()
+elseif(EXPECT_RC EQUAL 2)
+  string(REGEX REPLACE "([][.+*?^$()])" "\\\\\\1" key_re "${KEY}")
+  if(NOT err MATCHES "${MESSAGE_FILE}:[0-9]+: key '${key_re}': [^\n]*expected")
+    message(FATAL_ERROR "message does not name ${MESSAGE_FILE}, a line and key '${KEY}': ${err}")
+  endif()
+elseif(NOT err STREQUAL "" AND NOT err MATCHES "^(saflip-fw: warning: [^\n]*\n)*$")
+  message(FATAL_ERROR "unexpected messages on a valid configuration: ${err}")
+endif()
