@@ -5,5 +5,7 @@ saflip_add_subdirectories()
 
 find_package(CLI11 CONFIG REQUIRED)
 saflip_add_executable(NAME saflip_fw OUTPUT_NAME saflip-fw
-  SOURCES src/main.cpp src/firmware.cpp
-  DEPENDS saflip_fw_config CLI11::CLI11)
+  SOURCES src/main.cpp src/firmware.cpp src/captures_csv.cpp
+  DEPENDS saflip_fw_config saflip_rt_app saflip_rt_executive saflip_rt_log saflip_drivers_linux
+          saflip_drivers_mavlink_link saflip_drivers_lidar_source saflip_drivers_net saflip_drivers_can_imu
+          saflip_drivers_socketcan CLI11::CLI11)

@@ -77,3 +77,32 @@ endfunction()
 saflip_link_closure(saflip_fw fw_closure)
 add_test(NAME fw.no_sim_link COMMAND ${CMAKE_COMMAND} "-DLIBS=${fw_closure}" -P ${CMAKE_CURRENT_SOURCE_DIR}/no_sim_link.cmake)
 set_tests_properties(fw.no_sim_link PROPERTIES LABELS "fw;unit")
+
+# The end-to-end test's LiDAR: a VLP-16 on loopback seeing a wall from the fake autopilot's pose.
+saflip_add_executable(NAME fw_lidar_feeder SOURCES fw_lidar_feeder.cpp DEPENDS saflip_drivers_velodyne)
+
+# End to end (label fw, about 35 s each): node-mavlink plays PX4, then ArduPilot, against the real
+# saflip-fw on loopback, fed by fw_lidar_feeder; imu: none (this host kernel has no vcan; the IMU
+# over vcan is tested in tests/hil). The fixture installs node-mavlink from npm (pinned by
+# package-lock.json) into the build tree.
+find_program(SAFLIP_NODE_EXECUTABLE node)
+find_program(SAFLIP_NPM_EXECUTABLE npm)
+if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
+  set(fw_peer_dir ${CMAKE_CURRENT_BINARY_DIR}/peer)
+  configure_file(peer/package.json ${fw_peer_dir}/package.json COPYONLY)
+  configure_file(peer/package-lock.json ${fw_peer_dir}/package-lock.json COPYONLY)
+  add_test(NAME fw.InstallNodeMavlink
+           COMMAND ${SAFLIP_NPM_EXECUTABLE} ci --prefix ${fw_peer_dir} --no-audit --no-fund --loglevel=error)
+  set_tests_properties(fw.InstallNodeMavlink PROPERTIES FIXTURES_SETUP fw_node_mavlink LABELS fw TIMEOUT 600)
+  foreach(kind px4 ardupilot)
+    add_test(NAME fw.e2e.${kind}
+             COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${fw_peer_dir}/node_modules
+                     ${SAFLIP_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/peer/fw_e2e.cjs --kind ${kind}
+                     --fw $<TARGET_FILE:saflip_fw> --feeder $<TARGET_FILE:fw_lidar_feeder>
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/e2e_${kind})
+    set_tests_properties(fw.e2e.${kind} PROPERTIES FIXTURES_REQUIRED fw_node_mavlink LABELS fw TIMEOUT 120
+                         RESOURCE_LOCK fw_e2e)
+  endforeach()
+else()
+  message(WARNING "node or npm not found: saflip-fw's end-to-end tests are not built (toolchain/install-deps.sh installs them)")
+endif()
