@@ -106,3 +106,10 @@ if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
 else()
   message(WARNING "node or npm not found: saflip-fw's end-to-end tests are not built (toolchain/install-deps.sh installs them)")
 endif()
+
+# The loop with the real UDP LiDAR and MAVLink drivers on loopback: no allocation, no page fault
+# per cycle (about 7 s: it runs at the real 50 Hz).
+saflip_add_test(NAME test_fw_alloc SOURCES test_fw_alloc.cpp
+  LIBS saflip_rt_app saflip_drivers_mavlink_link saflip_drivers_lidar_source saflip_drivers_net saflip_drivers_linux
+       saflip_drivers_velodyne saflip_test_support LABELS "fw;unit")
+target_include_directories(test_fw_alloc PRIVATE ${PROJECT_SOURCE_DIR}/rt_loop/fw/src ${PROJECT_SOURCE_DIR}/tests/mavlink)
