@@ -1,8 +1,8 @@
 // saflip-fw's cycle with the real drivers on loopback (issue 10, "Done when"): the UDP LiDAR
 // (UdpReceiver + VelodyneSource) and the MAVLink link (UdpTransport + MavlinkAutopilot behind the
 // firmware's MavlinkDriver) under FlightApp + FlightCycle, paced by MonotonicClock at 50 Hz. A
-// test peer streams VLP-16 packets of a wall and plays PX4 in OFFBOARD, its vehicle landing on
-// each setpoint; after warm-up, 200 cycles with scans arriving, plans, captures and setpoints
+// test peer streams VLP-16 packets of a wall and plays PX4 in OFFBOARD, its vehicle flying to
+// each setpoint at 5 m/s; after warm-up, 200 cycles with scans arriving, plans, captures and setpoints
 // going out make no heap allocation and no page fault.
 #include <gtest/gtest.h>
 
@@ -152,7 +152,11 @@ TEST(FirmwareLoop, GivenRealUdpLidarAndMavlinkOnLoopback_WhenCyclesRun_ThenNoAll
     }
     saflip::core::ViewPose sp;
     if (app->in_control() && link->current_setpoint(sp)) {
-      vehicle = sp;  // an ideal vehicle: it is where it was told to be
+      // The vehicle flies toward the setpoint at 5 m/s and 100 deg/s.
+      const Eigen::Vector3d d = sp.p_map_m - vehicle.p_map_m;
+      vehicle.p_map_m += d.norm() > 0.1 ? Eigen::Vector3d(d.normalized() * 0.1) : d;
+      const double dyaw = saflip::core::wrap_pi(sp.yaw_rad - vehicle.yaw_rad);
+      vehicle.yaw_rad += std::clamp(dyaw, -0.035, 0.035);
     }
     px4.send(transport.local_port(), odometry_at(vehicle, k * 20'000));
     wall.send_cycle(sensor, lidar_rx.local_port(), vehicle);
