@@ -238,15 +238,15 @@ void print_summary(const rt::Executive& exec, const rt::FlightCycle& cycle, cons
                static_cast<unsigned long long>(l.heartbeats_sent), static_cast<unsigned long long>(l.setpoints_sent),
                static_cast<unsigned long long>(l.texts_sent), static_cast<unsigned long long>(l.send_failed),
                static_cast<unsigned long long>(l.poses), static_cast<unsigned long long>(l.from_other_systems));
-  std::fprintf(
-      stderr,
-      "saflip-fw: captures: %llu requested (%llu not sent), %llu camera replies, %llu rows in captures.csv; "
-      "operator texts: %llu sent, %llu dropped; flight log: %llu write failures\n",
-      static_cast<unsigned long long>(a.captures), static_cast<unsigned long long>(a.capture_send_failures),
-      static_cast<unsigned long long>(a.camera_events), static_cast<unsigned long long>(rec.captures.rows()),
-      static_cast<unsigned long long>(app.texts().counters().sent),
-      static_cast<unsigned long long>(app.texts().counters().queue_full + app.texts().counters().repeats_dropped),
-      static_cast<unsigned long long>(rec.log_failures));
+  std::fprintf(stderr,
+               "saflip-fw: captures: %llu requested (%llu not sent), %llu camera replies, %llu rows in captures.csv; "
+               "operator texts: %llu sent, %llu dropped; flight log: %llu write failures\n",
+               static_cast<unsigned long long>(a.captures), static_cast<unsigned long long>(a.capture_send_failures),
+               static_cast<unsigned long long>(a.camera_events), static_cast<unsigned long long>(rec.captures.rows()),
+               static_cast<unsigned long long>(app.texts().counters().sent),
+               static_cast<unsigned long long>(app.texts().counters().queue_full) +
+                   static_cast<unsigned long long>(app.texts().counters().repeats_dropped),
+               static_cast<unsigned long long>(rec.log_failures));
 }
 
 }  // namespace

@@ -13,7 +13,9 @@
 #include "firmware.hpp"
 #include "saflip/fw/fw_config.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"saflip-fw: the flight software of the Surface Adaptive First-Look Inspection Planner"};
   std::string config_path;
   std::string mission_path;
@@ -45,10 +47,18 @@ int main(int argc, char** argv) {
                 cfg.mission_source.c_str(), cfg.mission.route.count);
     return 0;
   }
+  return saflip::fw::run_firmware(cfg);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
   try {
-    return saflip::fw::run_firmware(cfg);
+    return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "saflip-fw: runtime failure: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "saflip-fw: runtime failure\n");
   }
+  return 1;
 }
