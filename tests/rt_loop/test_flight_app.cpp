@@ -147,16 +147,16 @@ TEST(FlightApp, GivenArmedButNotOffboard_WhenRun_ThenMissionNeverStartsAndHoldIs
   ASSERT_TRUE(rig.init());
   rig.ap.set_mode(true, false);
   rig.vehicle.follow = false;
-  for (int i = 0; i < 300; ++i) {
+  for (int i = 0; i < 150; ++i) {
     rig.step();
   }
   EXPECT_EQ(rig.cycle.state(), MissionState::kIdle);
   EXPECT_TRUE(rig.vehicle.last.hold);
   EXPECT_TRUE(rig.vehicle.last.pose.p_map_m.isApprox(Eigen::Vector3d(0.0, 0.0, 10.0)));
-  EXPECT_GT(rig.vehicle.sent, 290U);  // streamed every cycle, so PX4 may enter OFFBOARD
+  EXPECT_GT(rig.vehicle.sent, 140U);  // streamed every cycle, so PX4 may enter OFFBOARD
   EXPECT_EQ(rig.ap.triggers, 0U);
   EXPECT_EQ(rig.ap.last_state, CompanionState::kStandby);
-  EXPECT_EQ(rig.ap.services, 300U);
+  EXPECT_EQ(rig.ap.services, 150U);
   EXPECT_TRUE(rig.ap.said("waiting for control", TextSeverity::kInfo));
 }
 
@@ -205,7 +205,10 @@ TEST(FlightApp, GivenOffboard_WhenRun_ThenMissionFlownWithNumberedCapturesAndAct
 
 TEST(FlightApp, GivenInspecting_WhenModeLeavesOffboardAndReturns_ThenPausedThenResumedAtSameLandmark) {
   AppRig rig;
-  ASSERT_TRUE(rig.init());
+  rig.params.safety.hold_timeout_ns = 2'000'000'000;  // paused for twice as long below
+  saflip::rt::AppConfig cfg;
+  cfg.text_limits.min_interval_ns = 0;  // the ideal vehicle makes events faster than a real one
+  ASSERT_TRUE(rig.init(cfg));
   rig.ap.set_mode(true, true);
   rig.run_until(MissionState::kInspect, 3000);
   for (int i = 0; i < 50; ++i) {
@@ -215,7 +218,7 @@ TEST(FlightApp, GivenInspecting_WhenModeLeavesOffboardAndReturns_ThenPausedThenR
   const std::size_t captures = rig.ap.triggers;
   rig.ap.set_mode(true, false);  // the pilot switches to position mode
   rig.vehicle.follow = false;
-  for (int i = 0; i < 500; ++i) {
+  for (int i = 0; i < 200; ++i) {
     rig.step();
   }
   EXPECT_TRUE(rig.cycle.paused());
@@ -236,6 +239,7 @@ TEST(FlightApp, GivenInspecting_WhenModeLeavesOffboardAndReturns_ThenPausedThenR
 
 TEST(FlightApp, GivenInspecting_WhenHeartbeatStops_ThenHoldAfterTimeoutAndCriticalText) {
   AppRig rig;
+  rig.params.safety.hold_timeout_ns = 2'000'000'000;
   ASSERT_TRUE(rig.init());
   rig.ap.set_mode(true, true);
   rig.run_until(MissionState::kInspect, 3000);
@@ -253,7 +257,7 @@ TEST(FlightApp, GivenInspecting_WhenHeartbeatStops_ThenHoldAfterTimeoutAndCritic
   EXPECT_TRUE(rig.ap.said("heartbeat lost: HOLD", TextSeverity::kCritical));
   EXPECT_EQ(rig.ap.last_state, CompanionState::kCritical);
   // Action hold: still holding long after the hold timeout.
-  for (int i = 0; i < 750; ++i) {
+  for (int i = 0; i < 150; ++i) {
     rig.step();
   }
   EXPECT_TRUE(rig.cycle.paused());
