@@ -11,6 +11,8 @@ add_subdirectory(scoring)
 add_subdirectory(log)
 add_subdirectory(vehicle)
 add_subdirectory(report)
+add_subdirectory(render)
+add_subdirectory(reconstruct)
 add_subdirectory(run)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
@@ -33,3 +35,6 @@ target_link_libraries(saflip_cli PRIVATE saflip_core saflip_config saflip_sim_io
 # saflip sim run: the main job - fly, score and report a simulated mission.
 target_sources(saflip_cli PRIVATE tool/cmd_sim.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_sim_run)
+# saflip sim reconstruct: COLMAP on the rendered captures, scored against the true surface.
+target_sources(saflip_cli PRIVATE tool/cmd_sim_reconstruct.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_sim_reconstruct)

@@ -17,6 +17,9 @@ packages=(
   # HIL tests (tests/hil): User-Mode Linux gives a kernel with vcan where the host has no CAN;
   # can-utils (cansend/candump) for interoperation; iproute2 (`ip`) creates the vcan link
   user-mode-linux can-utils iproute2
+  # images and reconstruction (sim/render, sim/reconstruct): PNG files, COLMAP's SQLite database,
+  # COLMAP itself (run as a program) and CloudCompare (the recon tests' independent C2M check)
+  libpng-dev libsqlite3-dev colmap cloudcompare
 )
 
 sudo_cmd=()

@@ -280,10 +280,24 @@ bool read_sim(Reader& r, const YAML::Node& root, SimSettings& s) {
   if (!n) {
     return true;
   }
-  return r.map_keys(n, "sim", {"max_duration_s", "cycle_hz", "imu_rate_hz", "seed"}) &&
-         r.number(n, "max_duration_s", "sim", {1.0, 86400.0}, s.max_duration_s) &&
-         r.number(n, "cycle_hz", "sim", {5.0, 500.0}, s.cycle_hz) &&
-         r.number(n, "imu_rate_hz", "sim", {10.0, 1000.0}, s.imu_rate_hz) && read_seed(r, n, "sim", s.seed);
+  std::int64_t width = s.image_width;
+  std::int64_t height = s.image_height;
+  std::int64_t supersample = s.image_supersample;
+  const bool ok = r.map_keys(n, "sim",
+                             {"max_duration_s", "cycle_hz", "imu_rate_hz", "seed", "images", "image_width",
+                              "image_height", "image_noise", "exposure_s", "image_supersample"}) &&
+                  r.number(n, "max_duration_s", "sim", {1.0, 86400.0}, s.max_duration_s) &&
+                  r.number(n, "cycle_hz", "sim", {5.0, 500.0}, s.cycle_hz) &&
+                  r.number(n, "imu_rate_hz", "sim", {10.0, 1000.0}, s.imu_rate_hz) && read_seed(r, n, "sim", s.seed) &&
+                  r.boolean(n, "images", "sim", s.images) && r.integer(n, "image_width", "sim", 64, 8192, width) &&
+                  r.integer(n, "image_height", "sim", 48, 8192, height) &&
+                  r.number(n, "image_noise", "sim", {0.0, 50.0}, s.image_noise) &&
+                  r.number(n, "exposure_s", "sim", {0.0, 0.5}, s.exposure_s) &&
+                  r.integer(n, "image_supersample", "sim", 1, 4, supersample);
+  s.image_width = static_cast<int>(width);
+  s.image_height = static_cast<int>(height);
+  s.image_supersample = static_cast<int>(supersample);
+  return ok;
 }
 
 bool read_roi(Reader& r, const YAML::Node& root, RegionOfInterest& roi) {

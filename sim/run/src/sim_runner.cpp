@@ -10,6 +10,7 @@
 #include "saflip/rt/flight_cycle.hpp"
 #include "saflip/sim/log/flight_log.hpp"
 #include "saflip/sim/report/report.hpp"
+#include "saflip/sim/run/capture_images.hpp"
 #include "saflip/sim/run/memory_links.hpp"
 #include "saflip/sim/run/sim_imu.hpp"
 #include "saflip/sim/run/sim_lidar.hpp"
@@ -365,6 +366,10 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
     data.events = report_events;
     add_scored_captures(data, *world, sp, captures.captures(), score, kT0Ns);
     if (!write_report_html(out_dir + "/report.html", data, error)) {
+      return false;
+    }
+    if ((options.images || m.sim.images) &&
+        !write_capture_images(m, *world, captures.captures(), path, kT0Ns, kVehicleStepNs, roi, out_dir, error)) {
       return false;
     }
   }

@@ -72,6 +72,13 @@ struct SimSettings {
   double cycle_hz = 50.0;
   double imu_rate_hz = 200.0;
   std::uint64_t seed = 1;
+  // The camera's images at every capture (sim/render), for `saflip sim reconstruct`.
+  bool images = false;
+  int image_width = 1280;
+  int image_height = 960;
+  double image_noise = 1.5;  // sensor noise, 8-bit levels
+  double exposure_s = 0.0;   // > 0: motion blur over the exposure
+  int image_supersample = 2;
 };
 
 struct SimMission {

@@ -26,6 +26,7 @@ namespace saflip::sim {
 struct RunOptions {
   std::string out_root = "out";  // files go to <out_root>/<mission name>/
   bool write_files = true;
+  bool images = false;  // render the camera's image at every capture (also sim.images)
   /// Called about every simulated second with (sim time s, state, current landmark, total).
   std::function<void(double, core::MissionState, std::uint32_t, std::uint32_t)> progress;
 };
