@@ -18,6 +18,7 @@ struct SimRunOptions {
   std::string mission;
   std::string out_root = "out";
   bool quiet = false;
+  bool images = false;
 };
 
 std::string fmt(double v, int decimals = 3) {
@@ -66,6 +67,7 @@ int run(const SimRunOptions& opt) {
   }
   sim::RunOptions ro;
   ro.out_root = opt.out_root;
+  ro.images = opt.images;
   const bool tty = isatty(STDERR_FILENO) == 1 && !opt.quiet;
   if (tty) {
     ro.progress = [](double t_s, core::MissionState s, std::uint32_t landmark, std::uint32_t total) {
@@ -102,7 +104,11 @@ void add_sim_command(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   run_cmd->add_option("--out", opt->out_root, "Folder for out/<mission>/ results (default: out)");
   run_cmd->add_flag("--quiet", opt->quiet, "No progress line and no summary table");
+  run_cmd->add_flag(
+      "--images", opt->images,
+      "Render the camera's image at every capture (images/, colmap/, truth/) for `saflip sim reconstruct`");
   run_cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
+  add_sim_reconstruct_command(*sim_cmd, exit_code);
 }
 
 }  // namespace saflip::tool
