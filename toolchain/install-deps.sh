@@ -19,6 +19,9 @@ packages=(
   user-mode-linux can-utils iproute2
   # the executive's latency benchmark (bench/executive_latency.cpp) runs cyclictest beside it
   rt-tests
+  # images and reconstruction (sim/render, sim/reconstruct): PNG files, COLMAP's SQLite database,
+  # COLMAP itself (run as a program) and CloudCompare (the recon tests' independent C2M check)
+  libpng-dev libsqlite3-dev colmap cloudcompare
 )
 
 sudo_cmd=()

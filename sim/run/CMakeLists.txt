@@ -18,7 +18,8 @@ saflip_add_library(NAME saflip_sim_run
     src/flight_recorder.cpp
     src/mission_outcome.cpp
     src/sim_runner.cpp
+    src/capture_images.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/demo_mission.cpp
-  DEPENDS saflip_sim_world saflip_sim_vehicle saflip_sim_scoring saflip_rt_log saflip_sim_report saflip_config
-          saflip_rt_cycle saflip_rt_executive saflip_drivers_lidar_source saflip_drivers_velodyne saflip_drivers_dronecan
-          saflip_drivers_can_imu saflip_sim_devices)
+  DEPENDS saflip_sim_world saflip_sim_vehicle saflip_sim_scoring saflip_rt_log saflip_sim_report saflip_sim_render
+          saflip_config saflip_rt_cycle saflip_rt_executive saflip_drivers_lidar_source saflip_drivers_velodyne
+          saflip_drivers_dronecan saflip_drivers_can_imu saflip_sim_devices)

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "saflip/rt/executive.hpp"
+#include "saflip/sim/run/capture_images.hpp"
 #include "saflip/sim/run/flight_recorder.hpp"
 #include "saflip/sim/run/mission_outcome.hpp"
 #include "saflip/sim/run/sim_clock.hpp"
@@ -47,7 +48,17 @@ bool run_mission(const SimMission& m, const RunOptions& options, RunResult& resu
   if (!options.write_files) {
     return true;
   }
-  return recorder.close(error) && write_mission_files(m, rig, recorder, score, result, error);
+  if (!recorder.close(error) || !write_mission_files(m, rig, recorder, score, result, error)) {
+    return false;
+  }
+  if (!options.images && !m.sim.images) {
+    return true;
+  }
+  const std::vector<SurfaceSample> roi = m.roi.polygon_xy_m.empty()
+                                             ? std::vector<SurfaceSample>{}
+                                             : sample_roi_surface(rig.world->mesh(), m.roi, 1.0, m.sim.seed);
+  return write_capture_images(m, *rig.world, recorder.captures(), recorder.path(), kSimT0Ns, kVehicleStepNs, roi,
+                              recorder.out_dir(), error);
 }
 
 }  // namespace saflip::sim
