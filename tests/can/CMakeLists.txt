@@ -10,6 +10,9 @@ saflip_add_test(NAME test_dronecan_reassembler SOURCES test_dronecan_reassembler
   LIBS saflip_drivers_dronecan saflip_test_support nlohmann_json::nlohmann_json)
 saflip_add_test(NAME test_dronecan_imu_source SOURCES test_dronecan_imu_source.cpp
   LIBS saflip_drivers_can_imu saflip_test_support)
+# float16 and DSDL bit packing over every half and random values against the rules.
+saflip_add_test(NAME test_dronecan_properties SOURCES test_dronecan_properties.cpp
+  LIBS saflip_drivers_dronecan LABELS "unit;property")
 saflip_add_test(NAME test_socketcan_frames SOURCES test_socketcan_frames.cpp LIBS saflip_drivers_socketcan)
 
 # The `saflip can` command line: bad input exits 2 with a message naming the flag or file.

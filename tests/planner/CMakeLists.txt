@@ -36,3 +36,6 @@ if(SAFLIP_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                                          -print_final_stats=1 ${cloud_fuzz_work} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus)
   set_tests_properties(fuzz_point_cloud PROPERTIES LABELS fuzz TIMEOUT 90)
 endif()
+# DESIGN 4.1-4.2 over random parameters, faces and poses against a reference written in the test.
+saflip_add_test(NAME test_planner_view_step_properties SOURCES test_view_step_properties.cpp
+                LIBS saflip_planner_test_scene LABELS "unit;property")
