@@ -13,6 +13,12 @@ saflip_add_test(NAME test_ouster_codec
   SOURCES test_ouster_codec.cpp
   LIBS saflip_drivers_ouster saflip_drivers_ouster_json saflip_test_support)
 
+# Point geometry over random sensors and packets against the formulas written out in the test.
+saflip_add_test(NAME test_lidar_geometry_properties
+  SOURCES test_lidar_geometry_properties.cpp
+  LIBS saflip_drivers_velodyne saflip_drivers_ouster
+  LABELS "unit;property")
+
 saflip_add_test(NAME test_pcap_reader
   SOURCES test_pcap_reader.cpp
   LIBS saflip_drivers_pcap saflip_test_support)

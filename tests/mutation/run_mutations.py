@@ -27,6 +27,7 @@ import argparse
 import ast
 import filecmp
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -36,6 +37,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SKIP_DIRS = {".git", "build", "out", ".cache", "__pycache__"}
 TEST_TIMEOUT_S = 300
 KEYS = {"name", "file", "original", "replacement", "tests", "equivalent"}
+
+
+def cpu_s():
+    """CPU seconds (user + system) of every child waited for so far: on a shared machine the
+    honest measure of what the check costs, beside the wall-clock time."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def fail(msg):
@@ -222,17 +230,25 @@ def main():
         if run_test(spec, log) != 0:
             fail(f"unmutated test fails: {spec}\n" + tail(log))
     t_baseline = time.monotonic()
+    cpu_baseline = cpu_s()
     print(f"mutation: configure {t_configured - t_start:.0f} s, build {t_built - t_configured:.0f} s, "
-          f"unmutated tests {t_baseline - t_built:.0f} s", flush=True)
+          f"unmutated tests {t_baseline - t_built:.0f} s (wall); {cpu_baseline:.0f} CPU s so far", flush=True)
 
-    rows = []
+    # Mutations of one file run back to back: reverting one and applying the next then recompiles
+    # that file once, not twice. (A reverted file is newer than the objects built from its mutant,
+    # so the next build, in this run or the next, recompiles it.)
+    order = {}
     for m in entries:
+        order.setdefault(m["file"], len(order))
+    rows = []
+    for m in sorted(entries, key=lambda e: order[e["file"]]):
         path = os.path.join(src, m["file"])
         with open(path, encoding="utf-8") as f:
             original = f.read()
         if original.count(m["original"]) != 1:
             fail(f"{m['name']}: text not found exactly once in the scratch copy of {m['file']}")
         t0 = time.monotonic()
+        c0 = cpu_s()
         killer = ""
         status = ""
         log_base = os.path.join(logs, m["name"])
@@ -255,28 +271,26 @@ def main():
         finally:
             with open(path, "w", encoding="utf-8") as f:
                 f.write(original)
-        rows.append((m, status, killer, time.monotonic() - t0))
-        print(f"mutation: {m['name']}: {status} {killer} ({rows[-1][3]:.0f} s)", flush=True)
-
-    # Leave the scratch build matching the tree (the next run starts from here).
-    run(["cmake", "--build", build, "--target", *targets, "-j", jobs], os.path.join(logs, "rebuild.log"))
+        rows.append((m, status, killer, time.monotonic() - t0, cpu_s() - c0))
+        print(f"mutation: {m['name']}: {status} {killer} ({rows[-1][3]:.0f} s, {rows[-1][4]:.0f} CPU s)", flush=True)
 
     w = max(len(m["name"]) for m in entries) if entries else 4
     print()
-    print(f"{'mutation':<{w}}  {'result':<16}  {'seconds':>7}  killed by / equivalent because")
-    for m, status, killer, secs in rows:
+    print(f"{'mutation':<{w}}  {'result':<16}  {'wall s':>6}  {'CPU s':>6}  killed by / equivalent because")
+    for m, status, killer, secs, cpu in rows:
         why = killer if killer else m.get("equivalent", "")
-        print(f"{m['name']:<{w}}  {status:<16}  {secs:7.1f}  {why}")
+        print(f"{m['name']:<{w}}  {status:<16}  {secs:6.1f}  {cpu:6.1f}  {why}")
     bad = [r for r in rows if r[1] in ("SURVIVED", "DOES NOT COMPILE")]
     total = time.monotonic() - t_start
     killed = sum(1 for r in rows if r[1] == "killed")
     print(f"\nmutation: {killed} killed, {sum(1 for r in rows if r[1] == 'equivalent')} equivalent, "
-          f"{len(bad)} failing, of {len(rows)}; {total:.0f} s in all")
-    for m, status, _, _ in rows:
+          f"{len(bad)} failing, of {len(rows)}; {total:.0f} s in all, {cpu_s():.0f} CPU s "
+          f"({cpu_baseline:.0f} of them to configure, build and run the unmutated tests)")
+    for m, status, _, _, _ in rows:
         if status == "killed (listed as equivalent)":
             print(f"mutation: note: {m['name']} is listed as equivalent but a test kills it: drop the reason")
     if bad:
-        for m, status, _, _ in bad:
+        for m, status, _, _, _ in bad:
             print(f"mutation: {m['name']} {status}: {m['file']}: {m['original']!r} -> {m['replacement']!r}",
                   file=sys.stderr)
         return 1

@@ -122,5 +122,20 @@ TEST(Staleness, GivenEachSensorOlderThanItsLimit_WhenChecking_ThenThatSensorIsNa
   EXPECT_STREQ(core::to_string(core::StaleSensor::kLidar), "lidar");
 }
 
+// DESIGN 4.5: stale means *older than* the limit, so a sample exactly as old as the limit still
+// counts and one nanosecond more does not - for each sensor, with its own limit.
+TEST(Staleness, GivenAgeExactlyAtEachLimit_WhenChecking_ThenFreshAndOneNanosecondOlderIsStale) {
+  SafetyParams s;
+  s.pose_max_age_ns = 70'000'000;
+  s.lidar_max_age_ns = 300'000'000;
+  s.imu_max_age_ns = 20'000'000;
+  const std::int64_t now = 10'000'000'000;
+  EXPECT_EQ(core::check_staleness(now, {now - 300'000'000, now - 20'000'000, now - 70'000'000}, s),
+            core::StaleSensor::kNone);
+  EXPECT_EQ(core::check_staleness(now, {now - 300'000'001, now, now}, s), core::StaleSensor::kLidar);
+  EXPECT_EQ(core::check_staleness(now, {now, now - 20'000'001, now}, s), core::StaleSensor::kImu);
+  EXPECT_EQ(core::check_staleness(now, {now, now, now - 70'000'001}, s), core::StaleSensor::kPose);
+}
+
 }  // namespace
 }  // namespace saflip

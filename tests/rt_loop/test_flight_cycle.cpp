@@ -30,6 +30,10 @@ class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::R
     return true;
   }
   bool send(const saflip::hal::Reference& ref) override {
+    last_hold = ref.hold;
+    if (refuse) {
+      return false;  // a full link: the autopilot never sees the reference
+    }
     pose_ = ref.pose;
     ++sent;
     return true;
@@ -37,6 +41,8 @@ class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::R
   [[nodiscard]] const ViewPose& pose() const { return pose_; }
   std::int64_t now_ns = 0;
   std::uint64_t sent = 0;
+  bool last_hold = false;
+  bool refuse = false;
 
  private:
   ViewPose pose_;
@@ -76,6 +82,7 @@ class WallLidar final : public saflip::hal::LidarSource {
     return saflip::hal::LidarPoll::kScan;
   }
   [[nodiscard]] const saflip::hal::LidarCounters& counters() const override { return counters_; }
+  saflip::hal::LidarCounters& counters() { return counters_; }
   [[nodiscard]] std::uint32_t rings() const override { return kRings; }
   [[nodiscard]] std::uint32_t max_columns() const override { return kColumns; }
   bool silent = false;
@@ -209,6 +216,7 @@ TEST(FlightCycle, GivenInspecting_WhenImuFallsSilent_ThenHoldWithStaleSensorWith
     rig.step();
   }
   ASSERT_EQ(rig.cycle.state(), MissionState::kInspect);
+  EXPECT_FALSE(rig.vehicle.last_hold);
   rig.drain_events();
   rig.imu.silent = true;
   const std::int64_t silent_since = rig.t_ns;
@@ -217,6 +225,8 @@ TEST(FlightCycle, GivenInspecting_WhenImuFallsSilent_ThenHoldWithStaleSensorWith
   }
   ASSERT_EQ(rig.cycle.state(), MissionState::kHold);
   EXPECT_LE(rig.t_ns - silent_since, rig.params.safety.imu_max_age_ns + 20'000'000);
+  rig.step();
+  EXPECT_TRUE(rig.vehicle.last_hold);  // the autopilot is told to hold, not just sent the pose
   const auto events = rig.drain_events();
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back().reason, saflip::core::EventReason::kStaleSensor);
@@ -244,6 +254,25 @@ TEST(FlightCycle, GivenInspecting_WhenLidarFallsSilent_ThenHoldThenReturnAfterTi
   }
   EXPECT_TRUE(held);
   EXPECT_EQ(rig.cycle.state(), MissionState::kReturn);
+}
+
+// Health sums every LiDAR drop reason and counts every reference the autopilot link refused.
+TEST(FlightCycle, GivenLidarDropsAndARefusingLink_WhenStepped_ThenHealthSumsDropsAndCountsFailures) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  rig.lidar.counters().count(saflip::hal::LidarDrop::kWrongSize, 3);
+  rig.lidar.counters().count(saflip::hal::LidarDrop::kBadMarker, 4);
+  for (int i = 0; i < 5; ++i) {
+    rig.step();
+  }
+  ASSERT_TRUE(rig.cycle.last_frame().has_reference);
+  EXPECT_EQ(rig.cycle.last_frame().health.lidar_dropped_packets, 7U);
+  EXPECT_EQ(rig.cycle.last_frame().health.reference_send_failures, 0U);
+  rig.vehicle.refuse = true;
+  for (int i = 0; i < 4; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.last_frame().health.reference_send_failures, 4U);
 }
 
 TEST(FlightCycle, GivenStartedMission_WhenStepped_ThenNoAllocationNoPageFault) {
