@@ -141,6 +141,8 @@ struct Rig {
     saflip::rt::TelemetryFrame f;
     while (telemetry->try_pop(f)) {
       frames.push_back(f.reached);
+      planned_on_stale += f.planned && f.health.stale != saflip::core::StaleSensor::kNone ? 1 : 0;
+      reached_in_hold += f.reached && f.state == MissionState::kHold ? 1 : 0;
       if (f.reached && f.state == MissionState::kInspect) {
         inspect_x_m.push_back(f.reached_pose.p_map_m.x());
       }
@@ -160,6 +162,8 @@ struct Rig {
   std::int64_t t_ns = 1'000'000'000;
   std::vector<bool> frames;
   std::vector<double> inspect_x_m;  // reached inspection poses
+  int planned_on_stale = 0;         // frames that planned on a scan while a sensor was stale
+  int reached_in_hold = 0;          // frames that reported a reached reference while holding
 };
 
 TEST(FlightCycle, GivenMissingInterface_WhenInit_ThenRefused) {
@@ -225,9 +229,19 @@ TEST(FlightCycle, GivenInspecting_WhenImuFallsSilent_ThenHoldWithStaleSensorWith
   }
   ASSERT_EQ(rig.cycle.state(), MissionState::kHold);
   EXPECT_LE(rig.t_ns - silent_since, rig.params.safety.imu_max_age_ns + 20'000'000);
-  rig.step();
-  EXPECT_TRUE(rig.vehicle.last_hold);  // the autopilot is told to hold, not just sent the pose
   const auto events = rig.drain_events();
+  // Holding on a stale IMU: the autopilot is told to hold (not just sent the pose), the planner
+  // does not run on the scans that keep arriving, and the hold pose is no capture.
+  rig.planned_on_stale = 0;
+  rig.reached_in_hold = 0;  // the cycle that entered the hold may have reached its reference
+  for (int i = 0; i < 10; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kHold);
+  EXPECT_TRUE(rig.vehicle.last_hold);
+  rig.drain_events();
+  EXPECT_EQ(rig.planned_on_stale, 0);
+  EXPECT_EQ(rig.reached_in_hold, 0);
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back().reason, saflip::core::EventReason::kStaleSensor);
   EXPECT_EQ(events.back().stale, saflip::core::StaleSensor::kImu);
