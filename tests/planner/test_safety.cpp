@@ -60,6 +60,17 @@ TEST(Safety, GivenALongStep_WhenChecking_ThenStepVetoWithTheLength) {
   EXPECT_NEAR(v.value, 35.0, 1e-9);
 }
 
+// step_max is the limit itself: a step of exactly step_max passes, a little more is refused.
+TEST(Safety, GivenStepsJustEitherSideOfStepMax_WhenChecking_ThenOnlyTheLongerIsRefused) {
+  const SafetyParams s;  // step_max 15 m
+  const std::array<ViewPose, 1> at_limit{ViewPose{Vector3d(0, s.step_max_m, 0), 0.0}};
+  EXPECT_TRUE(core::check_horizon(at_limit, ViewPose{}, wall().source(), s).accepted());
+  const std::array<ViewPose, 1> beyond{ViewPose{Vector3d(0, s.step_max_m + 0.5, 0), 0.0}};
+  const core::SafetyVerdict v = core::check_horizon(beyond, ViewPose{}, wall().source(), s);
+  EXPECT_EQ(v.reason, VetoReason::kStepTooLong);
+  EXPECT_NEAR(v.value, s.step_max_m + 0.5, 1e-9);
+}
+
 TEST(Safety, GivenFirstStepFromTheVehicleTooLong_WhenChecking_ThenStepZeroIsRefused) {
   const auto refs = refs_along_wall(0.0);
   const core::SafetyVerdict v =
