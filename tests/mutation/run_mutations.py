@@ -10,7 +10,10 @@ dict per mutation:
                the mutation (a refactor moved or changed the code: update the entry)
   replacement  what the slip writes instead
   tests        test binaries that cover it, each "target" or "target:gtest_filter"
-  equivalent   optional: why no test can tell this change apart (it is then not required to die)
+  equivalent   optional: why no test can tell this change apart (it is then not required to die,
+               and runs only with --all, to confirm that it still survives)
+  extra        optional, True: a near repeat of another entry, run only with --all (keeps the
+               ctest entry within its CI budget)
 
 The script copies the tree to a scratch folder (only files that changed since the last run, so a
 rerun rebuilds little), configures it once without sanitizers, builds the listed test targets
@@ -20,7 +23,7 @@ and exits 1 when a mutation that is not marked equivalent survives, when a liste
 found exactly once, when a mutation does not compile, or when the unmutated tests fail.
 
 Usage: run_mutations.py --source ROOT --work DIR [--compiler CXX] [--shared-data DIR]
-                        [--only NAME[,NAME...]] [--list FILE] [--check-only]
+                        [--only NAME[,NAME...] | --all] [--list FILE] [--check-only]
 """
 
 import argparse
@@ -36,7 +39,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 SKIP_DIRS = {".git", "build", "out", ".cache", "__pycache__"}
 TEST_TIMEOUT_S = 300
-KEYS = {"name", "file", "original", "replacement", "tests", "equivalent"}
+KEYS = {"name", "file", "original", "replacement", "tests", "equivalent", "extra"}
 
 
 def cpu_s():
@@ -70,6 +73,8 @@ def load_list(path):
         for key in ("name", "file", "original"):
             if not isinstance(m.get(key), str) or not m[key]:
                 fail(f"{where}: '{key}' must be a non-empty string")
+        if not isinstance(m.get("extra", False), bool):
+            fail(f"{where} ({m['name']}): 'extra' must be True or False")
         if not isinstance(m.get("replacement"), str):
             fail(f"{where}: 'replacement' must be a string (empty deletes the original)")
         if not isinstance(m.get("tests"), list) or not m["tests"] or not all(isinstance(t, str) for t in m["tests"]):
@@ -168,6 +173,7 @@ def main():
     ap.add_argument("--compiler", default="", help="C++ compiler (default: CMake's choice)")
     ap.add_argument("--shared-data", default="", help="SAFLIP_SHARED_DATA for the scratch build")
     ap.add_argument("--only", default="", help="comma-separated names: run only these")
+    ap.add_argument("--all", action="store_true", help="also run the extra and the equivalent entries")
     ap.add_argument("--check-only", action="store_true", help="only check that every text is found once")
     args = ap.parse_args()
 
@@ -183,6 +189,10 @@ def main():
         if missing:
             fail(f"--only: no such mutations: {sorted(missing)}")
         entries = [m for m in entries if m["name"] in wanted]
+    elif not args.all:
+        skipped = [m for m in entries if m.get("extra") or "equivalent" in m]
+        entries = [m for m in entries if not (m.get("extra") or "equivalent" in m)]
+        print(f"mutation: {len(entries)} entries; {len(skipped)} extra or equivalent ones run with --all", flush=True)
 
     work = os.path.abspath(args.work)
     src = os.path.join(work, "src")
