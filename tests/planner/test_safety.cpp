@@ -60,6 +60,17 @@ TEST(Safety, GivenALongStep_WhenChecking_ThenStepVetoWithTheLength) {
   EXPECT_NEAR(v.value, 35.0, 1e-9);
 }
 
+// step_max is the limit itself: a step of exactly step_max passes, a little more is refused.
+TEST(Safety, GivenStepsJustEitherSideOfStepMax_WhenChecking_ThenOnlyTheLongerIsRefused) {
+  const SafetyParams s;  // step_max 15 m
+  const std::array<ViewPose, 1> at_limit{ViewPose{Vector3d(0, s.step_max_m, 0), 0.0}};
+  EXPECT_TRUE(core::check_horizon(at_limit, ViewPose{}, wall().source(), s).accepted());
+  const std::array<ViewPose, 1> beyond{ViewPose{Vector3d(0, s.step_max_m + 0.5, 0), 0.0}};
+  const core::SafetyVerdict v = core::check_horizon(beyond, ViewPose{}, wall().source(), s);
+  EXPECT_EQ(v.reason, VetoReason::kStepTooLong);
+  EXPECT_NEAR(v.value, s.step_max_m + 0.5, 1e-9);
+}
+
 TEST(Safety, GivenFirstStepFromTheVehicleTooLong_WhenChecking_ThenStepZeroIsRefused) {
   const auto refs = refs_along_wall(0.0);
   const core::SafetyVerdict v =
@@ -120,6 +131,21 @@ TEST(Staleness, GivenEachSensorOlderThanItsLimit_WhenChecking_ThenThatSensorIsNa
   const std::int64_t never = std::numeric_limits<std::int64_t>::min();
   EXPECT_EQ(core::check_staleness(now, {never, never, never}, s), core::StaleSensor::kPose);
   EXPECT_STREQ(core::to_string(core::StaleSensor::kLidar), "lidar");
+}
+
+// DESIGN 4.5: stale means *older than* the limit, so a sample exactly as old as the limit still
+// counts and one nanosecond more does not - for each sensor, with its own limit.
+TEST(Staleness, GivenAgeExactlyAtEachLimit_WhenChecking_ThenFreshAndOneNanosecondOlderIsStale) {
+  SafetyParams s;
+  s.pose_max_age_ns = 70'000'000;
+  s.lidar_max_age_ns = 300'000'000;
+  s.imu_max_age_ns = 20'000'000;
+  const std::int64_t now = 10'000'000'000;
+  EXPECT_EQ(core::check_staleness(now, {now - 300'000'000, now - 20'000'000, now - 70'000'000}, s),
+            core::StaleSensor::kNone);
+  EXPECT_EQ(core::check_staleness(now, {now - 300'000'001, now, now}, s), core::StaleSensor::kLidar);
+  EXPECT_EQ(core::check_staleness(now, {now, now - 20'000'001, now}, s), core::StaleSensor::kImu);
+  EXPECT_EQ(core::check_staleness(now, {now, now, now - 70'000'001}, s), core::StaleSensor::kPose);
 }
 
 }  // namespace

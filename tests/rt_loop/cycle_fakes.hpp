@@ -30,6 +30,10 @@ class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::R
     return true;
   }
   bool send(const saflip::hal::Reference& ref) override {
+    if (refuse) {
+      last = ref;
+      return false;  // a full link: the autopilot never sees the reference
+    }
     if (follow) {
       pose_ = ref.pose;
     }
@@ -43,6 +47,7 @@ class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::R
   std::uint64_t sent = 0;
   std::uint32_t epoch = 0;
   bool follow = true;  // false: the autopilot ignores references (not in the companion's mode)
+  bool refuse = false;  // true: send() fails, as a full link does
   saflip::hal::Reference last{};
 
  private:
@@ -83,6 +88,7 @@ class WallLidar final : public saflip::hal::LidarSource {
     return saflip::hal::LidarPoll::kScan;
   }
   [[nodiscard]] const saflip::hal::LidarCounters& counters() const override { return counters_; }
+  saflip::hal::LidarCounters& counters() { return counters_; }
   [[nodiscard]] std::uint32_t rings() const override { return kRings; }
   [[nodiscard]] std::uint32_t max_columns() const override { return kColumns; }
   bool silent = false;
