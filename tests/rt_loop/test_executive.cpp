@@ -256,7 +256,9 @@ TEST(Executive, GivenMonotonicClockAfterStartUp_ThenNoAllocationAndNoPageFaultPe
   saflip::drivers::linux::MonotonicClock clock;
   ExecutiveConfig cfg;
   cfg.rate_hz = 1000.0;
-  cfg.summary_every = 50;
+  // A refresh inside the warm-up: its code runs once before the guard (a first run may fault the
+  // code page in; the firmware's mlockall prefaults code too), then 30 times while guarded.
+  cfg.summary_every = 10;
   auto exec = std::make_unique<Executive>(clock, cfg);
   (void)saflip::rt::prefault_stack(std::size_t{256} << 10);
   GuardedTask task(*exec);
