@@ -10,24 +10,19 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <numbers>
 #include <string>
 #include <thread>
 
-#include "saflip/velodyne/velodyne_encoder.hpp"
+#include "wall_vlp16.hpp"
 
 namespace {
-
-namespace vel = saflip::drivers::velodyne;
 
 std::atomic<bool> g_stop{false};
 
@@ -86,57 +81,21 @@ int main(int argc, char** argv) {
   to.sin_port = htons(static_cast<std::uint16_t>(port));
   to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
 
-  // Rings by elevation, lowest first (the decoded scan's order).
-  const vel::ModelInfo& info = vel::model_info(vel::Model::kVlp16);
-  std::array<float, vel::kLasers> ring_deg = info.vertical_deg;
-  std::sort(ring_deg.begin(), ring_deg.end());
-
-  const vel::EncoderConfig enc{};
-  const std::uint32_t columns = vel::columns_per_packet(enc.mode);
-  const double step_cdeg = vel::azimuth_step_per_packet_cdeg(enc);
-  const double period_us = vel::packet_period_us(enc.mode);
-  std::array<float, 24 * vel::kLasers> ranges{};
-  std::array<std::uint8_t, 24 * vel::kLasers> intensity{};
-  std::array<std::uint8_t, vel::kPacketBytes> packet{};
+  saflip::test::WallVlp16 wall(wall_x_m);
   double x = 0.0;
-  double y = 0.0;
-  double z = 10.0;
   double yaw = 0.0;
-  double azimuth_cdeg = 0.0;
-  double t_us = 0.0;
   auto next = std::chrono::steady_clock::now();
   while (!g_stop.load()) {
     std::array<char, 256> buf{};
     const ssize_t n = recv(rx, buf.data(), buf.size() - 1, 0);
+    double y = 0.0;
+    double z = 0.0;
     if (n > 0) {
-      std::sscanf(buf.data(), "%lf %lf %lf %lf", &x, &y, &z, &yaw);
+      std::sscanf(buf.data(), "%lf %lf %lf %lf", &x, &y, &z, &yaw);  // a vertical wall: y, z do not matter
     }
-    for (std::uint32_t c = 0; c < columns; ++c) {
-      const double az = (azimuth_cdeg + step_cdeg * c / columns) * 0.01 * std::numbers::pi / 180.0;
-      for (std::size_t r = 0; r < vel::kLasers; ++r) {
-        const double w = ring_deg[r] * std::numbers::pi / 180.0;
-        // REP-103: x toward azimuth 0, azimuth clockwise seen from above.
-        const double dx = std::cos(w) * std::cos(az);
-        const double dy = -std::cos(w) * std::sin(az);
-        const double mx = std::cos(yaw) * dx - std::sin(yaw) * dy;  // direction in map
-        const std::size_t i = c * vel::kLasers + r;
-        ranges[i] = 0.0F;
-        intensity[i] = 0;
-        if (mx > 1e-6) {
-          const double range = (wall_x_m - x) / mx;
-          if (range > 0.5 && range < 120.0) {
-            ranges[i] = static_cast<float>(range);
-            intensity[i] = 100;
-          }
-        }
-      }
-    }
-    vel::encode_ranges(enc, static_cast<std::uint32_t>(std::fmod(t_us, 3.6e9)), azimuth_cdeg, ranges, intensity, {}, {},
-                       packet);
+    const std::span<const std::uint8_t> packet = wall.next(x, yaw);
     sendto(tx, packet.data(), packet.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
-    azimuth_cdeg = std::fmod(azimuth_cdeg + step_cdeg, 36000.0);
-    t_us += period_us;
-    next += std::chrono::microseconds(static_cast<std::int64_t>(period_us));
+    next += std::chrono::microseconds(static_cast<std::int64_t>(wall.packet_period_us()));
     std::this_thread::sleep_until(next);
   }
   close(tx);

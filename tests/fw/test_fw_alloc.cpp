@@ -21,8 +21,8 @@
 #include "saflip/net/udp_receiver.hpp"
 #include "saflip/rt/flight_app.hpp"
 #include "saflip/test/alloc_guard.hpp"
-#include "saflip/velodyne/velodyne_encoder.hpp"
 #include "udp_peer.hpp"
+#include "wall_vlp16.hpp"
 
 namespace {
 
@@ -32,47 +32,20 @@ namespace vel = saflip::drivers::velodyne;
 
 constexpr double kWallX = 25.0;
 
-// VLP-16 packets of the wall x = kWallX (map) seen from a pose; no allocation per packet.
+// The packets a VLP-16 sends in one 20 ms cycle, of the wall, from the vehicle's pose.
 class WallSensor {
  public:
-  WallSensor() {
-    ring_deg_ = vel::model_info(vel::Model::kVlp16).vertical_deg;
-    std::sort(ring_deg_.begin(), ring_deg_.end());
-  }
-  // The packets due in one 20 ms cycle, sent to `port`.
   void send_cycle(saflip::test::mavlink::UdpPeer& peer, std::uint16_t port, const saflip::core::ViewPose& pose) {
-    const double step_cdeg = vel::azimuth_step_per_packet_cdeg(enc_);
-    const double period_us = vel::packet_period_us(enc_.mode);
     owed_us_ += 20'000.0;
-    while (owed_us_ >= period_us) {
-      owed_us_ -= period_us;
-      for (std::uint32_t c = 0; c < 24; ++c) {
-        const double az = (azimuth_cdeg_ + step_cdeg * c / 24.0) * 0.01 * std::numbers::pi / 180.0;
-        for (std::size_t r = 0; r < vel::kLasers; ++r) {
-          const double w = ring_deg_[r] * std::numbers::pi / 180.0;
-          const double dx = std::cos(w) * std::cos(az);
-          const double dy = -std::cos(w) * std::sin(az);
-          const double mx = std::cos(pose.yaw_rad) * dx - std::sin(pose.yaw_rad) * dy;
-          const double range = mx > 1e-6 ? (kWallX - pose.p_map_m.x()) / mx : 0.0;
-          ranges_[c * vel::kLasers + r] = range > 0.5 && range < 120.0 ? static_cast<float>(range) : 0.0F;
-          intensity_[c * vel::kLasers + r] = 100;
-        }
-      }
-      vel::encode_ranges(enc_, static_cast<std::uint32_t>(t_us_), azimuth_cdeg_, ranges_, intensity_, {}, {}, packet_);
-      peer.send_bytes(port, packet_.data(), packet_.size());
-      azimuth_cdeg_ = std::fmod(azimuth_cdeg_ + step_cdeg, 36000.0);
-      t_us_ = std::fmod(t_us_ + period_us, 3.6e9);
+    while (owed_us_ >= wall_.packet_period_us()) {
+      owed_us_ -= wall_.packet_period_us();
+      const std::span<const std::uint8_t> p = wall_.next(pose.p_map_m.x(), pose.yaw_rad);
+      peer.send_bytes(port, p.data(), p.size());
     }
   }
 
  private:
-  vel::EncoderConfig enc_{};
-  std::array<float, vel::kLasers> ring_deg_{};
-  std::array<float, 24 * vel::kLasers> ranges_{};
-  std::array<std::uint8_t, 24 * vel::kLasers> intensity_{};
-  std::array<std::uint8_t, vel::kPacketBytes> packet_{};
-  double azimuth_cdeg_ = 0.0;
-  double t_us_ = 1e6;
+  saflip::test::WallVlp16 wall_{kWallX};
   double owed_us_ = 0.0;
 };
 
