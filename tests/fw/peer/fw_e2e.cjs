@@ -157,12 +157,14 @@ async function main() {
   const hbTimer = setInterval(() => { if (beating) { heartbeat(); lastBeat = now(); } }, 1000);
   heartbeat();
 
-  await sleep(4000); control = true; heartbeat();
+  // The timeline is absolute (seconds after t0), so the checks' windows match what was done.
+  const until = (t) => sleep(Math.max(0, t * 1000 - (Date.now() - t0)));
+  await until(4); control = true; heartbeat();
   const atHandover = { ...v };
-  await sleep(7000); control = false; pilotMoving = true; heartbeat();
-  await sleep(3000); pilotMoving = false; control = true; heartbeat();
-  await sleep(4000); beating = false;
-  await sleep(6000);
+  await until(11); control = false; pilotMoving = true; heartbeat();
+  await until(14); pilotMoving = false; control = true; heartbeat();
+  await until(18); beating = false;
+  await until(24);
   fw.kill('SIGTERM');
   const exit = await Promise.race([fwExit, sleep(8000).then(() => ({ code: 'timeout' }))]);
   clearInterval(tick); clearInterval(hbTimer);
@@ -199,8 +201,9 @@ async function main() {
   check(moved, 'in OFFBOARD/GUIDED the mission runs: setpoints leave the handover pose');
   check(said(/in control/, 4, 5.5), 'STATUSTEXT: in control');
   check(rec.cam.length > 0 && rec.cam.every((c) => c.target === 100), `image requests to the camera (compid 100): ${rec.cam.length}`);
-  const paused = rec.sp.filter(within(11.3, 14));
-  check(paused.length > 40 && paused.every((s) => isHold(s, 0.1)),
+  const paused = rec.sp.filter(within(11.3, 13.8));
+  // The pilot moves it 3 m at 1 m/s: the hold follows within the link's latency (0.4 m = 0.4 s).
+  check(paused.length > 35 && paused.every((s) => isHold(s, 0.4)) && Math.abs(paused[paused.length - 1].e - paused[0].e) > 1.5,
     'outside OFFBOARD/GUIDED: the mission pauses, holding at the current pose while the pilot moves it');
   check(said(/paused/, 11, 12), 'STATUSTEXT: paused');
   const resumed = rec.sp.filter(within(14.5, 18));
