@@ -57,8 +57,18 @@ endfunction()
 # One GoogleTest executable per call; every TEST in it becomes its own ctest entry so a failure
 # names the behaviour, not the file. Tests find ../shared/data through SAFLIP_SHARED_DATA.
 set(SAFLIP_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real sensor data shared beside the checkout")
+# In a flight-only build (SAFLIP_FLIGHT_ONLY) a test that links a saflip library which is not
+# built there (a host tool's) is left out, with a status line saying so.
 function(saflip_add_test)
   cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(SAFLIP_FLIGHT_ONLY)
+    foreach(lib ${ARG_LIBS})
+      if(lib MATCHES "^saflip_" AND NOT TARGET ${lib})
+        message(STATUS "${ARG_NAME}: not in this flight-only build (links ${lib})")
+        return()
+      endif()
+    endforeach()
+  endif()
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${ARG_NAME} PRIVATE SAFLIP_SHARED_DATA="${SAFLIP_SHARED_DATA}"
@@ -76,11 +86,15 @@ function(saflip_add_test)
 endfunction()
 
 # Adds every immediate sub-folder that has a CMakeLists.txt, in name order, so that parallel work
-# on separate sub-folders never edits the same parent file.
+# on separate sub-folders never edits the same parent file. Sub-folders named in
+# SAFLIP_SKIP_SUBDIRECTORIES are left out.
 function(saflip_add_subdirectories)
   file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
   list(SORT children)
   foreach(child ${children})
+    if(child IN_LIST SAFLIP_SKIP_SUBDIRECTORIES)
+      continue()
+    endif()
     if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
       add_subdirectory(${child})
     endif()

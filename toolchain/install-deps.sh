@@ -17,6 +17,17 @@ packages=(
   # HIL tests (tests/hil): User-Mode Linux gives a kernel with vcan where the host has no CAN;
   # can-utils (cansend/candump) for interoperation; iproute2 (`ip`) creates the vcan link
   user-mode-linux can-utils iproute2
+  # cross builds for the vehicle (toolchain/make-sysroot.sh, the nuc and aarch64 presets):
+  # debootstrap downloads the Debian bullseye sysroots
+  debootstrap
+  # lld links both targets against their sysroot
+  lld
+  # qemu-aarch64 runs the aarch64 tests on this machine
+  qemu-user
+  # dpkg-shlibdeps computes the package's library dependencies for the target
+  dpkg-dev
+  # systemd-analyze verify checks the service unit (deploy.unit_verify)
+  systemd
 )
 
 sudo_cmd=()

@@ -21,14 +21,17 @@ saflip_add_test(NAME test_udp_receiver
   SOURCES test_udp_receiver.cpp
   LIBS saflip_drivers_net saflip_test_support)
 
-# The host tool end to end: runs the saflip binary on the real captures.
-find_package(nlohmann_json 3 REQUIRED)
-saflip_add_test(NAME test_lidar_cli
-  SOURCES test_lidar_cli.cpp
-  LIBS nlohmann_json::nlohmann_json
-  LABELS golden)
-target_compile_definitions(test_lidar_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
-add_dependencies(test_lidar_cli saflip_cli)
+# The host tool end to end: runs the saflip binary on the real captures (not in a flight-only
+# build, which has no host tools).
+if(TARGET saflip_cli)
+  find_package(nlohmann_json 3 REQUIRED)
+  saflip_add_test(NAME test_lidar_cli
+    SOURCES test_lidar_cli.cpp
+    LIBS nlohmann_json::nlohmann_json
+    LABELS golden)
+  target_compile_definitions(test_lidar_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
+  add_dependencies(test_lidar_cli saflip_cli)
+endif()
 
 # The firmware's LiDAR path end to end: drivers/lidar_source's sources over a real UdpReceiver.
 saflip_add_test(NAME test_udp_lidar_source

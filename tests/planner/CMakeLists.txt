@@ -12,11 +12,13 @@ saflip_add_test(NAME test_planner_mission SOURCES test_mission.cpp LIBS saflip_p
 saflip_add_test(NAME test_planner_alloc SOURCES test_planner_alloc.cpp LIBS saflip_core saflip_test_support)
 saflip_add_library(NAME saflip_planner_test_clouds SOURCES cloud_files.cpp DEPENDS Eigen3::Eigen)
 saflip_add_test(NAME test_point_cloud_io SOURCES test_point_cloud_io.cpp LIBS saflip_sim_io saflip_planner_test_clouds)
-# Runs the real `saflip` binary.
-find_package(nlohmann_json 3 REQUIRED)
-saflip_add_test(NAME test_plan_cli SOURCES test_plan_cli.cpp LIBS saflip_planner_test_clouds nlohmann_json::nlohmann_json)
-target_compile_definitions(test_plan_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
-add_dependencies(test_plan_cli saflip_cli)
+# Runs the real `saflip` binary (a host tool: not in a flight-only build).
+if(TARGET saflip_cli)
+  find_package(nlohmann_json 3 REQUIRED)
+  saflip_add_test(NAME test_plan_cli SOURCES test_plan_cli.cpp LIBS saflip_planner_test_clouds nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_plan_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
+  add_dependencies(test_plan_cli saflip_cli)
+endif()
 
 # libFuzzer target for the cloud readers (ci preset): their sources are compiled into the fuzzer so
 # that they carry coverage instrumentation; 20 s per CI run from the committed seeds.
