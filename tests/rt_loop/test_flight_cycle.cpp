@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "cycle_fakes.hpp"
 #include "saflip/rt/flight_cycle.hpp"
 #include "saflip/test/alloc_guard.hpp"
 
@@ -16,101 +17,10 @@ namespace {
 
 using saflip::core::MissionState;
 using saflip::core::ViewPose;
-
-constexpr double kWallX = 25.0;
-
-// An ideal autopilot: the pose is wherever the last reference said.
-class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::ReferenceSink {
- public:
-  explicit IdealVehicle(const ViewPose& start) : pose_(start) {}
-  bool latest(saflip::hal::PoseEstimate& out) override {
-    out.t_ns = now_ns;
-    out.pose = pose_.to_pose();
-    out.valid = true;
-    return true;
-  }
-  bool send(const saflip::hal::Reference& ref) override {
-    pose_ = ref.pose;
-    ++sent;
-    return true;
-  }
-  [[nodiscard]] const ViewPose& pose() const { return pose_; }
-  std::int64_t now_ns = 0;
-  std::uint64_t sent = 0;
-
- private:
-  ViewPose pose_;
-};
-
-// A 32 x 720 LiDAR at base_link that sees the plane wall x = kWallX, a new scan every poll.
-class WallLidar final : public saflip::hal::LidarSource {
- public:
-  explicit WallLidar(const IdealVehicle& v) : vehicle_(v) { scan_.init(kRings, kColumns); }
-  saflip::hal::LidarPoll poll(saflip::hal::LidarScan& out) override {
-    const ViewPose& p = vehicle_.pose();
-    scan_.reset(kRings);
-    scan_.set_invalid_grid(kColumns);
-    for (std::uint32_t c = 0; c < kColumns; ++c) {
-      const double az = 2.0 * std::numbers::pi * c / kColumns;
-      for (std::uint32_t r = 0; r < kRings; ++r) {
-        const double el = (-30.0 + 60.0 * r / (kRings - 1)) * std::numbers::pi / 180.0;
-        const Eigen::Vector3d d_base(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-        const Eigen::Vector3d d_map = saflip::core::quat_from_yaw(p.yaw_rad) * d_base;
-        if (d_map.x() <= 1e-6) {
-          continue;
-        }
-        const double range = (kWallX - p.p_map_m.x()) / d_map.x();
-        if (range > 0.0 && range < 120.0) {
-          scan_.set_point(scan_.index(r, c), (range * d_base).cast<float>(), static_cast<float>(range), 100, 0);
-        }
-      }
-    }
-    scan_.meta.t_ns = vehicle_.now_ns;
-    scan_.meta.complete = true;
-    scan_.meta.sequence = seq_++;
-    ++counters_.scans_complete;
-    if (silent) {
-      return saflip::hal::LidarPoll::kNothing;
-    }
-    out.copy_from(scan_);
-    return saflip::hal::LidarPoll::kScan;
-  }
-  [[nodiscard]] const saflip::hal::LidarCounters& counters() const override { return counters_; }
-  [[nodiscard]] std::uint32_t rings() const override { return kRings; }
-  [[nodiscard]] std::uint32_t max_columns() const override { return kColumns; }
-  bool silent = false;
-
- private:
-  static constexpr std::uint32_t kRings = 32;
-  static constexpr std::uint32_t kColumns = 720;
-  const IdealVehicle& vehicle_;
-  saflip::hal::LidarScan scan_;
-  saflip::hal::LidarCounters counters_;
-  std::uint64_t seq_ = 0;
-};
-
-class SteadyImu final : public saflip::hal::ImuSource {
- public:
-  std::size_t poll(std::int64_t now_ns, std::span<saflip::hal::ImuSample> out) override {
-    if (silent || out.empty()) {
-      return 0;
-    }
-    out[0] = saflip::hal::ImuSample{};
-    out[0].t_ns = now_ns;
-    out[0].f_flu_m_s2 = {0.0, 0.0, 9.81};
-    last_ = now_ns;
-    ++samples_;
-    return 1;
-  }
-  [[nodiscard]] saflip::hal::ImuStatus status(std::int64_t /*now_ns*/) const override {
-    return {saflip::hal::ImuHealth::kOk, last_, samples_, 0};
-  }
-  bool silent = false;
-
- private:
-  std::int64_t last_ = 0;
-  std::uint64_t samples_ = 0;
-};
+using saflip::test::IdealVehicle;
+using saflip::test::kWallX;
+using saflip::test::SteadyImu;
+using saflip::test::WallLidar;
 
 struct Rig {
   Rig() : vehicle(ViewPose{{0.0, 0.0, 10.0}, 0.0}), lidar(vehicle) {
@@ -244,6 +154,136 @@ TEST(FlightCycle, GivenInspecting_WhenLidarFallsSilent_ThenHoldThenReturnAfterTi
   }
   EXPECT_TRUE(held);
   EXPECT_EQ(rig.cycle.state(), MissionState::kReturn);
+}
+
+TEST(FlightCycle, GivenInspecting_WhenPausedAndFlownElsewhere_ThenHoldsAtCurrentPoseAndResumesSameLandmark) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  ASSERT_EQ(rig.cycle.state(), MissionState::kInspect);
+  const std::uint32_t landmark = rig.cycle.planner().mission().landmark();
+  rig.cycle.pause(rig.t_ns);
+  rig.vehicle.follow = false;
+  // The pilot flies 8 m back from the wall: the hold follows the vehicle, flagged as a hold.
+  const ViewPose elsewhere{rig.vehicle.pose().p_map_m + Eigen::Vector3d(-8.0, 0.0, 0.0), 0.0};
+  rig.vehicle.move_to(elsewhere);
+  for (int i = 0; i < 200; ++i) {  // 4 s: longer than no timeout would allow without the pause
+    rig.step();
+    ASSERT_TRUE(rig.vehicle.last.hold);
+    ASSERT_TRUE(rig.vehicle.last.pose.p_map_m.isApprox(elsewhere.p_map_m));
+    ASSERT_FALSE(rig.cycle.last_frame().reached);  // a hold is never a capture
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kInspect);
+  EXPECT_EQ(rig.cycle.planner().mission().landmark(), landmark);
+  EXPECT_TRUE(rig.cycle.last_frame().paused);
+  // Control comes back: a fresh plan from where the vehicle is, same landmark, flown to the end.
+  rig.vehicle.follow = true;
+  rig.cycle.resume(rig.t_ns);
+  rig.step();
+  EXPECT_FALSE(rig.cycle.last_frame().paused);
+  EXPECT_TRUE(rig.cycle.last_frame().planned);
+  EXPECT_FALSE(rig.vehicle.last.hold);
+  EXPECT_EQ(rig.cycle.planner().mission().landmark(), landmark);
+  for (int i = 0; i < 3000 && rig.cycle.state() != MissionState::kDone; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kDone);
+}
+
+TEST(FlightCycle, GivenIdle_WhenPaused_ThenMissionDoesNotStartUntilResumed) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  rig.cycle.pause(rig.t_ns);
+  for (int i = 0; i < 50; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kIdle);
+  rig.cycle.resume(rig.t_ns);
+  rig.step();
+  EXPECT_NE(rig.cycle.state(), MissionState::kIdle);
+}
+
+TEST(FlightCycle, GivenHolding_WhenPausedLongerThanHoldTimeout_ThenPausedTimeDoesNotCount) {
+  Rig rig;
+  rig.params.safety.hold_timeout_ns = 2'000'000'000;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  rig.imu.silent = true;
+  while (rig.cycle.state() != MissionState::kHold) {
+    rig.step();
+  }
+  rig.cycle.pause(rig.t_ns);
+  for (int i = 0; i < 250; ++i) {  // 5 s paused
+    rig.step();
+  }
+  rig.imu.silent = false;
+  rig.cycle.resume(rig.t_ns);
+  for (int i = 0; i < 10 && rig.cycle.state() == MissionState::kHold; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kInspect);
+}
+
+TEST(FlightCycle, GivenInspecting_WhenPoseResets_ThenOldReferenceNotSentAndReplanned) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  const ViewPose before_reference = rig.cycle.last_frame().reference;
+  // The estimator jumps 3 m: the cycle holds at the new estimate instead of the old plan.
+  rig.vehicle.epoch = 1;
+  rig.vehicle.follow = false;
+  const ViewPose jumped{rig.vehicle.pose().p_map_m + Eigen::Vector3d(0.0, 3.0, 0.0), 0.0};
+  rig.vehicle.move_to(jumped);
+  rig.lidar.silent = true;  // no new scan yet
+  rig.step();
+  EXPECT_TRUE(rig.cycle.last_frame().pose_reset);
+  EXPECT_EQ(rig.cycle.health().pose_resets, 1U);
+  EXPECT_TRUE(rig.vehicle.last.hold);
+  EXPECT_TRUE(rig.vehicle.last.pose.p_map_m.isApprox(jumped.p_map_m));
+  EXPECT_FALSE(rig.vehicle.last.pose.p_map_m.isApprox(before_reference.p_map_m));
+  // The next scan is planned on at once.
+  rig.lidar.silent = false;
+  rig.vehicle.follow = true;
+  rig.step();
+  EXPECT_TRUE(rig.cycle.last_frame().planned);
+  EXPECT_FALSE(rig.vehicle.last.hold);
+}
+
+TEST(FlightCycle, GivenInspecting_WhenReturnCommanded_ThenReturnsHome) {
+  Rig rig;
+  ASSERT_TRUE(rig.init());
+  while (rig.cycle.state() != MissionState::kInspect && rig.t_ns < 60'000'000'000) {
+    rig.step();
+  }
+  ASSERT_TRUE(rig.cycle.command_return(rig.t_ns));
+  EXPECT_EQ(rig.cycle.state(), MissionState::kReturn);
+  EXPECT_FALSE(rig.cycle.command_return(rig.t_ns));  // already returning
+  const auto events = rig.drain_events();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().reason, saflip::core::EventReason::kCommandedReturn);
+  for (int i = 0; i < 3000 && rig.cycle.state() != MissionState::kDone; ++i) {
+    rig.step();
+  }
+  EXPECT_EQ(rig.cycle.state(), MissionState::kDone);
+}
+
+TEST(FlightCycle, GivenNoImuRequired_WhenImuSilent_ThenNoHold) {
+  Rig rig;
+  saflip::rt::CycleConfig cfg;
+  cfg.imu_required = false;
+  rig.imu.silent = true;
+  ASSERT_TRUE(rig.cycle.init(cfg, rig.params, rig.route, rig.io));
+  for (int i = 0; i < 300; ++i) {
+    rig.step();
+    ASSERT_NE(rig.cycle.state(), MissionState::kHold);
+  }
+  EXPECT_NE(rig.cycle.state(), MissionState::kIdle);
 }
 
 TEST(FlightCycle, GivenStartedMission_WhenStepped_ThenNoAllocationNoPageFault) {
