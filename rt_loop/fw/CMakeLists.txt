@@ -8,4 +8,4 @@ saflip_add_executable(NAME saflip_fw OUTPUT_NAME saflip-fw
   SOURCES src/main.cpp src/firmware.cpp src/captures_csv.cpp
   DEPENDS saflip_fw_config saflip_rt_app saflip_rt_executive saflip_rt_log saflip_drivers_linux
           saflip_drivers_mavlink_link saflip_drivers_lidar_source saflip_drivers_net saflip_drivers_can_imu
-          saflip_drivers_socketcan CLI11::CLI11)
+          saflip_drivers_socketcan saflip_drivers_systemd saflip_version CLI11::CLI11)

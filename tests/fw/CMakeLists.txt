@@ -2,12 +2,15 @@
 # closure. Each bad configuration in bad/ is one ctest: exit code 2 and a message naming the file,
 # the line and the key (the key is in the file's first comment line).
 set(fw_check ${CMAKE_CURRENT_SOURCE_DIR}/check_config.cmake)
+# In a cross build saflip-fw runs on the target's ABI, through the toolchain's emulator (the
+# bullseye loader, qemu-aarch64), like every other test there.
+set(fw_cmd ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:saflip_fw>)
 
 add_test(NAME fw.check.example
-         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+         COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
                  -DEXPECT_RC=0 -P ${fw_check})
 add_test(NAME fw.check.example_with_sim_mission
-         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+         COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
                  "-DEXTRA=--mission;${PROJECT_SOURCE_DIR}/sim/missions/demo_pit.yaml" -DEXPECT_RC=0 -P ${fw_check})
 file(GLOB bad_configs ${CMAKE_CURRENT_SOURCE_DIR}/bad/*.yaml)
 foreach(config ${bad_configs})
@@ -22,7 +25,7 @@ foreach(config ${bad_configs})
     set(message_file ${CMAKE_MATCH_1})
   endif()
   add_test(NAME fw.check.bad.${name}
-           COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${config} -DEXPECT_RC=2
+           COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${config} -DEXPECT_RC=2
                    -DKEY=${key} -DMESSAGE_FILE=${message_file} -P ${fw_check})
   set_tests_properties(fw.check.bad.${name} PROPERTIES LABELS "fw;unit")
 endforeach()
@@ -30,13 +33,13 @@ set_tests_properties(fw.check.example fw.check.example_with_sim_mission PROPERTI
 
 # Flags and files that are not there: exit code 2 (a message naming the flag or the file).
 add_test(NAME fw.check.bad_flag
-         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+         COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
                  -DEXTRA=--no-such-flag -DEXPECT_RC=2 -DNEEDLE=no-such-flag -P ${fw_check})
 add_test(NAME fw.check.missing_config
-         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${CMAKE_CURRENT_BINARY_DIR}/none.yaml
+         COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${CMAKE_CURRENT_BINARY_DIR}/none.yaml
                  -DEXPECT_RC=2 -DNEEDLE=none.yaml -P ${fw_check})
 add_test(NAME fw.check.missing_mission
-         COMMAND ${CMAKE_COMMAND} -DSAFLIP_FW=$<TARGET_FILE:saflip_fw> -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+         COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
                  "-DEXTRA=--mission;${CMAKE_CURRENT_BINARY_DIR}/no_mission.yaml" -DEXPECT_RC=2 -DNEEDLE=no_mission.yaml
                  -P ${fw_check})
 set_tests_properties(fw.check.bad_flag fw.check.missing_config fw.check.missing_mission PROPERTIES LABELS "fw;unit")
@@ -87,7 +90,8 @@ saflip_add_executable(NAME fw_lidar_feeder SOURCES fw_lidar_feeder.cpp DEPENDS s
 # package-lock.json) into the build tree.
 find_program(SAFLIP_NODE_EXECUTABLE node)
 find_program(SAFLIP_NPM_EXECUTABLE npm)
-if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
+# Not in a cross build: the peer starts saflip-fw itself, without the toolchain's emulator.
+if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE AND NOT CMAKE_CROSSCOMPILING)
   set(fw_peer_dir ${CMAKE_CURRENT_BINARY_DIR}/peer)
   configure_file(peer/package.json ${fw_peer_dir}/package.json COPYONLY)
   configure_file(peer/package-lock.json ${fw_peer_dir}/package-lock.json COPYONLY)
@@ -103,7 +107,7 @@ if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
     set_tests_properties(fw.e2e.${kind} PROPERTIES FIXTURES_REQUIRED fw_node_mavlink LABELS fw TIMEOUT 120
                          RESOURCE_LOCK fw_e2e)
   endforeach()
-else()
+elseif(NOT CMAKE_CROSSCOMPILING)
   message(WARNING "node or npm not found: saflip-fw's end-to-end tests are not built (toolchain/install-deps.sh installs them)")
 endif()
 

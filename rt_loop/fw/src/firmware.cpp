@@ -22,6 +22,7 @@
 #include "saflip/rt/log/flight_log.hpp"
 #include "saflip/rt/rt_setup.hpp"
 #include "saflip/socketcan/socketcan.hpp"
+#include "systemd_watchdog.hpp"
 
 namespace saflip::fw {
 namespace {
@@ -347,7 +348,15 @@ int run_firmware(const FwConfig& cfg) {
   say("flying: mission from " + cfg.mission_source + ", " + std::to_string(cfg.mission.route.count) +
       " landmarks; waiting for the autopilot to hand over control");
 
-  const rt::RunEnd end = exec.run(*app);
+  // systemd (Type=notify): READY=1 now that every device is open, WATCHDOG=1 from the loop.
+  drivers::systemd::Notifier notifier;
+  if (!notifier.open_from_environment(error)) {
+    say("warning: systemd notification: " + error);
+  }
+  SystemdWatchdogTask task(*app, exec, notifier);
+  notifier.ready();
+  const rt::RunEnd end = exec.run(task);
+  notifier.stopping();
   const bool finished = app->finished();
   if (!finished) {
     app->stop_with_hold(clock.now_ns());  // a signal: the last setpoint is a hold

@@ -1,6 +1,7 @@
 // saflip-fw: the firmware program (DESIGN 1, 6; issue 10).
 //
 //   saflip-fw --config FILE [--mission FILE] [--log-dir DIR] [--check]
+//   saflip-fw --version
 //
 // Exit codes: 0 mission done or stopped by SIGINT / SIGTERM; 1 a runtime failure (a device that
 // cannot be opened, a mission that ended in ABORT); 2 bad input (flags, configuration, mission),
@@ -12,6 +13,7 @@
 
 #include "firmware.hpp"
 #include "saflip/fw/fw_config.hpp"
+#include "saflip/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"saflip-fw: the flight software of the Surface Adaptive First-Look Inspection Planner"};
@@ -19,13 +21,19 @@ int main(int argc, char** argv) {
   std::string mission_path;
   std::string log_dir;
   bool check = false;
+  namespace v = saflip::version;
+  app.set_version_flag("--version",
+                       "saflip-fw " + std::string(v::kVersion) + " (git " + std::string(v::kGitRevision) + ", target " +
+                           std::string(v::kTarget) + ", " + std::string(v::kBuildType) + ", " +
+                           std::string(v::kCompiler) + ")",
+                       "print the version, git revision, target and build type, and exit");
   app.add_option("--config", config_path, "configuration file (YAML, version 1; see deploy/saflip.yaml)")->required();
   app.add_option("--mission", mission_path, "mission file: replaces the configuration's mission_file");
   app.add_option("--log-dir", log_dir, "folder for the flight log and captures.csv: replaces log_dir");
   app.add_flag("--check", check, "validate the configuration and the mission, open no device, and exit");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
+  } catch (const CLI::Success& e) {  // --help, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
