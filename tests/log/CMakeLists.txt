@@ -38,6 +38,12 @@ if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
   add_test(NAME log.McapCutBySigkillReadsEveryCompleteChunk COMMAND test_log_sigkill)
   set_tests_properties(log.McapCutBySigkillReadsEveryCompleteChunk PROPERTIES
     FIXTURES_REQUIRED mcap_reader LABELS unit TIMEOUT 120)
+  # It starts a target binary as a child process: under qemu-user that needs the aarch64 binfmt_misc
+  # handler, which build machines and CI containers usually lack (the child fails with ENOEXEC).
+  # Label `exec_target`; the aarch64 test preset leaves it out.
+  if(CMAKE_CROSSCOMPILING)
+    set_tests_properties(log.McapCutBySigkillReadsEveryCompleteChunk PROPERTIES LABELS "unit;exec_target")
+  endif()
 else()
   message(WARNING "node or npm not found: the MCAP read-back tests are not built (toolchain/install-deps.sh installs them)")
 endif()
