@@ -22,6 +22,17 @@ packages=(
   # images and reconstruction (sim/render, sim/reconstruct): PNG files, COLMAP's SQLite database,
   # COLMAP itself (run as a program) and CloudCompare (the recon tests' independent C2M check)
   libpng-dev libsqlite3-dev colmap cloudcompare
+  # cross builds for the vehicle (toolchain/make-sysroot.sh, the nuc and aarch64 presets):
+  # debootstrap downloads the Debian bullseye sysroots
+  debootstrap
+  # lld links both targets against their sysroot
+  lld
+  # qemu-aarch64 runs the aarch64 tests on this machine
+  qemu-user
+  # dpkg-shlibdeps computes the package's library dependencies for the target
+  dpkg-dev
+  # systemd-analyze verify checks the service unit (deploy.unit_verify)
+  systemd
 )
 
 sudo_cmd=()
