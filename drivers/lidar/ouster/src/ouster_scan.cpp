@@ -50,7 +50,6 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
   for (auto& a : ring_axes_) {
     a.resize(n);
   }
-  pixel_byte_.resize(n);
   for (std::uint32_t b = 0; b < n; ++b) {
     const double ta = -2.0 * std::numbers::pi * info.beam_azimuth_deg[b] / 360.0;
     const double phi = 2.0 * std::numbers::pi * info.beam_altitude_deg[b] / 360.0;
@@ -65,7 +64,6 @@ bool ScanAssembler::init(const SensorInfo& info, const char*& what) {
       ring_axes_[kVx + i][r] = v_m[k];
       ring_axes_[kWx + i][r] = w_m[k];
     }
-    pixel_byte_[r] = 12 * b;
   }
   offset_m_.resize(w);
   const double n_mm = info.lidar_origin_to_beam_origin_mm;
@@ -172,11 +170,12 @@ bool ScanAssembler::flush() {
   return true;
 }
 
-void ScanAssembler::decode_column(const std::uint8_t* pixels, std::uint32_t m, std::uint32_t range_mask,
-                                  std::uint32_t t_off, const hal::LidarScan::RawPoints& out, std::size_t base) {
+void ScanAssembler::decode_column(const std::uint8_t* pixels, const std::uint8_t* next_column, std::uint32_t m,
+                                  std::uint32_t range_mask, std::uint32_t t_off, const hal::LidarScan::RawPoints& out,
+                                  std::size_t base) {
   // The hot loop (every point of every packet), in passes over the column's rings so that the
-  // arithmetic runs on whole SIMD registers: (1) gather range and reflectivity from the pixel
-  // bytes in ring order, (2) each axis of the points by the regrouped formula over arrays, a
+  // arithmetic runs on whole SIMD registers: (1) read range and reflectivity from the pixel
+  // bytes into ring order, (2) each axis of the points by the regrouped formula over arrays, a
   // no-return adding NaN instead of -0 (the one addend that leaves every float as it is, so no
   // branch), (3) range, intensity, valid and time, (4) interleave x, y, z into the scan. The
   // intermediate arrays are preallocated scratch (scratch_), one column long.
@@ -185,9 +184,18 @@ void ScanAssembler::decode_column(const std::uint8_t* pixels, std::uint32_t m, s
   // unsigned -> float needs a branch (x86 before AVX-512), which would stop the vectoriser.
   std::int32_t* mm = scratch_.range_mm.data();
   std::uint8_t* refl = scratch_.reflectivity.data();
-  const std::uint32_t* pixel_byte = pixel_byte_.data();
-  for (std::uint32_t r = 0; r < n; ++r) {
-    const std::uint8_t* p = pixels + pixel_byte[r];
+  // In beam (byte) order: the packet streams in from memory front to back, which the hardware
+  // prefetcher follows; the scattered writes land in the scratch, which is in L1.
+  const std::uint8_t* ring_of_beam = order_.ring_of_beam.data();
+  const std::uint8_t* p = pixels;
+  // The packet's next column is on its way from memory while this one computes.
+  if (next_column != nullptr) {
+    for (std::size_t off = 0; off < fmt_.column_bytes; off += 64) {
+      __builtin_prefetch(next_column + off);
+    }
+  }
+  for (std::uint32_t b = 0; b < n; ++b, p += 12) {
+    const std::uint32_t r = ring_of_beam[b];
     mm[r] = static_cast<std::int32_t>(lidar::le32(p) & range_mask);
     refl[r] = p[4];
   }
@@ -319,8 +327,10 @@ bool ScanAssembler::add(std::span<const std::uint8_t> payload, std::int64_t t_re
       }
       continue;
     }
-    decode_column(payload.data() + fmt_.header_bytes + c * fmt_.column_bytes + fmt_.column_header_bytes, m, range_mask,
-                  t_off, s.raw_points(), base);
+    const std::uint8_t* column = payload.data() + fmt_.header_bytes + c * fmt_.column_bytes;
+    decode_column(column + fmt_.column_header_bytes,
+                  c + 1 < fmt_.columns_per_packet ? column + fmt_.column_bytes : nullptr, m, range_mask, t_off,
+                  s.raw_points(), base);
   }
   if (used) {
     ++packets_;

@@ -62,9 +62,11 @@ class ScanAssembler {
 
  private:
   static constexpr std::size_t kMaxPixels = 128;  // validate() allows 16, 32, 64 or 128 beams
-  /// One valid column's points into `out` at `base` (its first point). No allocation, O(N).
-  void decode_column(const std::uint8_t* pixels, std::uint32_t m, std::uint32_t range_mask, std::uint32_t t_off,
-                     const hal::LidarScan::RawPoints& out, std::size_t base);
+  /// One valid column's points into `out` at `base` (its first point); prefetches `next_column`
+  /// (the packet's next column, or nullptr). No allocation, O(N).
+  void decode_column(const std::uint8_t* pixels, const std::uint8_t* next_column, std::uint32_t m,
+                     std::uint32_t range_mask, std::uint32_t t_off, const hal::LidarScan::RawPoints& out,
+                     std::size_t base);
   void begin_scan(std::uint16_t frame_id, std::int64_t t_recv_ns);
   void finish_scan();
   [[nodiscard]] bool in_window(std::uint32_t c) const;
@@ -79,13 +81,11 @@ class ScanAssembler {
   // Per beam, the formula regrouped so a point costs three multiply-adds per axis:
   //   p_m = (r - n) * (cos(theta_e) u + sin(theta_e) v + w) + offset(column)
   // with u, v, w already rotated by lidar_to_sensor and scaled to metres (derivation in .cpp).
-  // Stored in RING order, one array per component (structure of arrays), with each beam's byte
-  // offset in its column: the hot loop gathers the packet's pixels in ring order (reads within
-  // one 1.5 kB column), then computes a column's points four at a time (SIMD) and writes the
-  // scan at consecutive addresses.
+  // Stored in RING order, one array per component (structure of arrays): the hot loop reads a
+  // column's pixels into ring order first, then computes its points four at a time (SIMD) and
+  // writes the scan at consecutive addresses.
   enum Axis : std::size_t { kUx, kUy, kUz, kVx, kVy, kVz, kWx, kWy, kWz, kAxes };
   std::array<std::vector<float>, kAxes> ring_axes_;  // [axis][ring]
-  std::vector<std::uint32_t> pixel_byte_;            // [ring]: 12 x beam, within the pixel block
   struct ColumnScratch {                             // one column between decode_column's passes, by ring
     std::array<std::int32_t, kMaxPixels> range_mm{};
     std::array<std::uint8_t, kMaxPixels> reflectivity{};
