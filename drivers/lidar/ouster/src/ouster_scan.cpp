@@ -235,9 +235,10 @@ void ScanAssembler::decode_column(const std::uint8_t* pixels, const std::uint8_t
   const float* x = xyz[0];
   const float* y = xyz[1];
   const float* z = xyz[2];
-  std::uint32_t r = 0;
+  const std::size_t count = n;
+  std::size_t r = 0;
 #if defined(__SSE2__)
-  for (; r + 4 <= n; r += 4) {
+  for (; r + 4 <= count; r += 4) {
     const __m128 vx = _mm_loadu_ps(x + r);  // x0 x1 x2 x3
     const __m128 vy = _mm_loadu_ps(y + r);
     const __m128 vz = _mm_loadu_ps(z + r);
@@ -256,7 +257,7 @@ void ScanAssembler::decode_column(const std::uint8_t* pixels, const std::uint8_t
     _mm_storeu_ps(points + 3 * r + 8, c);
   }
 #endif
-  for (; r < n; ++r) {
+  for (; r < count; ++r) {
     points[3 * r] = x[r];
     points[3 * r + 1] = y[r];
     points[3 * r + 2] = z[r];
