@@ -38,7 +38,10 @@ endif()
 # Every flight target is built without exceptions (REALTIME), RTTI or not: checked on the build's
 # own compile commands, so a new folder under core, drivers or rt_loop cannot forget it. The
 # folders listed here hold the start-up and non-real-time code allowed to throw.
-set(SAFLIP_EXCEPTIONS_ALLOWED_DIRS "rt_loop/config;rt_loop/log"
+# rt_loop/fw is saflip-fw's start-up and wiring (main, its configuration loader on yaml-cpp) and
+# the writers its non-real-time drainer runs (captures.csv); what runs on the real-time thread is
+# in the REALTIME targets it wires (rt_loop/app, cycle, executive, drivers).
+set(SAFLIP_EXCEPTIONS_ALLOWED_DIRS "rt_loop/config;rt_loop/log;rt_loop/fw"
     CACHE STRING "Folders of flight code allowed to use exceptions (start-up loaders, the log)")
 if(CMAKE_EXPORT_COMPILE_COMMANDS)
   add_test(NAME lint.flight_code_without_exceptions

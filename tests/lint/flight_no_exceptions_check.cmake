@@ -25,6 +25,12 @@ foreach(i RANGE ${last})
   if(allowed)
     continue()
   endif()
+  # Test programs that compile flight sources into themselves (the fuzz targets) are not flight
+  # targets: only objects of the flight libraries and programs count.
+  string(JSON output ERROR_VARIABLE no_output GET "${db}" ${i} output)
+  if(NOT no_output AND output MATCHES "^(tests|bench)/")
+    continue()
+  endif()
   string(JSON command ERROR_VARIABLE no_command GET "${db}" ${i} command)
   if(no_command)
     string(JSON command GET "${db}" ${i} arguments)

@@ -46,7 +46,7 @@ class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::R
   std::int64_t now_ns = 0;
   std::uint64_t sent = 0;
   std::uint32_t epoch = 0;
-  bool follow = true;  // false: the autopilot ignores references (not in the companion's mode)
+  bool follow = true;   // false: the autopilot ignores references (not in the companion's mode)
   bool refuse = false;  // true: send() fails, as a full link does
   saflip::hal::Reference last{};
 
