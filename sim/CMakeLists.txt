@@ -12,6 +12,7 @@ add_subdirectory(log)
 add_subdirectory(vehicle)
 add_subdirectory(report)
 add_subdirectory(run)
+add_subdirectory(calib_data)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
 # tool/main.cpp; add its source and libraries below.

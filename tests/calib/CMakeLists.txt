@@ -8,3 +8,5 @@ saflip_add_test(NAME test_calib_golden SOURCES test_calib_golden.cpp
 saflip_add_test(NAME test_calib_cli SOURCES test_calib_cli.cpp LIBS saflip_camera opencv_core opencv_imgcodecs)
 target_compile_definitions(test_calib_cli PRIVATE SAFLIP_CALIB_CLI="$<TARGET_FILE:saflip_calib_cli>")
 add_dependencies(test_calib_cli saflip_calib_cli)
+saflip_add_test(NAME test_intrinsics_synthetic SOURCES test_intrinsics_synthetic.cpp
+                LIBS saflip_calib_intrinsics saflip_sim_calib_data)
