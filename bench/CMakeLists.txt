@@ -27,6 +27,7 @@ target_sources(saflip_bench PRIVATE planner_bench.cpp)
 target_sources(saflip_bench PRIVATE world_bench.cpp)
 target_link_libraries(saflip_bench PRIVATE saflip_sim_scoring saflip_sim_world)
 # BM_CalibSolve/{saflip,opencv}: the intrinsics solve beside OpenCV's calibrateCamera on the same corners.
+find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 target_sources(saflip_bench PRIVATE calib_bench.cpp)
 target_link_libraries(saflip_bench PRIVATE saflip_calib_intrinsics opencv_calib3d)
 set_source_files_properties(calib_bench.cpp PROPERTIES COMPILE_DEFINITIONS SAFLIP_SHARED_DATA="${SAFLIP_SHARED_DATA}")

@@ -47,7 +47,7 @@ void BM_CalibSolve_saflip(benchmark::State& state) {
       state.SkipWithError(error.c_str());
       return;
     }
-    benchmark::DoNotOptimize(res.camera.fx);
+    benchmark::ClobberMemory();  // the solve writes res; DoNotOptimize on a double member misreads it with GCC
   }
   state.counters["rms_px"] = res.rms_px;
   state.counters["fx"] = res.camera.fx;
@@ -80,7 +80,12 @@ void BM_CalibSolve_opencv(benchmark::State& state) {
     std::vector<cv::Mat> rv;
     std::vector<cv::Mat> tv;
     K = cv::Mat::eye(3, 3, CV_64F);
-    rms = cv::calibrateCamera(obj, img, cv::Size(set.width_px, set.height_px), K, dist, rv, tv, 0);
+    // The overload with standard deviations: saflip's solve computes its covariance too.
+    cv::Mat std_intrinsics;
+    cv::Mat std_extrinsics;
+    cv::Mat per_view;
+    rms = cv::calibrateCamera(obj, img, cv::Size(set.width_px, set.height_px), K, dist, rv, tv, std_intrinsics,
+                              std_extrinsics, per_view, 0);
     benchmark::DoNotOptimize(rms);
   }
   state.counters["rms_px"] = rms;

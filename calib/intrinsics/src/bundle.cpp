@@ -219,11 +219,12 @@ bool solve_intrinsics(const CornerSet& set, const SolveOptions& opt, SolveResult
   // Covariance of the intrinsics, scaled by the residual variance per residual (not per point:
   // OpenCV's per-point figure is sqrt(2 n - p) / sqrt(n - p) times larger, calibration note 2).
   const int dof = 2 * res.corners - res.free_parameters;
-  if (dof > 0) {
+  if (dof > 0 && opt.covariance) {
     ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = 0;
-    co.min_reciprocal_condition_number = 1e-14;
+    // SPARSE_QR (Ceres' default): about 20 times faster than DENSE_SVD here; it refuses a
+    // rank-deficient Jacobian, which is then reported as unobservable.
+    co.algorithm_type = ceres::SPARSE_QR;
+    co.num_threads = opt.threads;
     ceres::Covariance cov(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{k.data(), k.data()}};
     const bool dist_varies = d_fixed.size() < 5;

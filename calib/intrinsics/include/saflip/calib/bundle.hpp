@@ -22,6 +22,7 @@ struct SolveOptions {
   bool fix_aspect_ratio = false;    ///< fy = fx (OpenCV's CALIB_FIX_ASPECT_RATIO with no guess)
   bool fix_principal_point = false; ///< at the image centre (CALIB_FIX_PRINCIPAL_POINT)
   bool fix_k3 = false;              ///< k3 = 0 (CALIB_FIX_K3); same as 4 coefficients
+  bool covariance = true;           ///< compute the standard deviations (Ceres' covariance)
   int max_iterations = 100;
   int threads = 1;
 };
