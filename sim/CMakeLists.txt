@@ -34,3 +34,6 @@ target_link_libraries(saflip_cli PRIVATE saflip_core saflip_config saflip_sim_io
 # saflip sim run: the main job - fly, score and report a simulated mission.
 target_sources(saflip_cli PRIVATE tool/cmd_sim.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_sim_run)
+# saflip sim calib-data: camera-LiDAR calibration pairs with known truth (saflip-calib lidar-camera).
+target_sources(saflip_cli PRIVATE tool/cmd_sim_calib_data.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_sim_calib_data)

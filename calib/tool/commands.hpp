@@ -14,6 +14,7 @@ inline constexpr int kExitBadInput = 2;
 
 void add_intrinsics_command(CLI::App& app, int& exit_code);
 void add_check_command(CLI::App& app, int& exit_code);
+void add_lidar_camera_command(CLI::App& app, int& exit_code);
 
 /// Expands each --images argument: a glob pattern ('DIR/*.jpg'), a directory (its .jpg, .jpeg,
 /// .png, .bmp, .tif, .tiff files) or a file. Sorted, duplicates removed. False with `error` when

@@ -14,6 +14,7 @@ int run(int argc, char** argv) {
   int exit_code = 0;
   add_intrinsics_command(app, exit_code);
   add_check_command(app, exit_code);
+  add_lidar_camera_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -4,5 +4,6 @@
 saflip_add_library(NAME saflip_sim_calib_data
   SOURCES
     src/board_image.cpp
+    src/calib_pairs.cpp
   DEPENDS saflip_camera Eigen3::Eigen
-  PRIVATE_DEPENDS saflip_sim_common)
+  PRIVATE_DEPENDS saflip_sim_common saflip_sim_world saflip_drivers_velodyne)

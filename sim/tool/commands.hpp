@@ -12,6 +12,8 @@ inline constexpr int kExitBadInput = 2;
 
 void add_version_command(CLI::App& app, int& exit_code);
 void add_sim_command(CLI::App& app, int& exit_code);
+/// `saflip sim calib-data`, on the `sim` sub-command.
+void add_sim_calib_data_command(CLI::App& sim, int& exit_code);
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_lidar_command(CLI::App& app, int& exit_code);
 void add_can_command(CLI::App& app, int& exit_code);

@@ -24,6 +24,7 @@ int run(int argc, char** argv) {
   // Sub-commands, one line each.
   add_version_command(app, exit_code);
   add_sim_command(app, exit_code);
+  add_sim_calib_data_command(*app.get_subcommand("sim"), exit_code);
   add_plan_command(app, exit_code);
   add_lidar_command(app, exit_code);
   add_can_command(app, exit_code);

@@ -32,7 +32,23 @@ bool detect_in_image(const std::string& path, const BoardSpec& board, std::vecto
   if (!found || static_cast<int>(corners.size()) != board.corner_count()) {
     return false;
   }
-  cv::cornerSubPix(img, corners, cv::Size(11, 11), cv::Size(-1, -1),
+  // OpenCV's sample refines in a 23 x 23 window (half-size 11), right for squares of 30 px and
+  // more; on smaller squares that window reaches the neighbouring corners and drags the estimate,
+  // so it shrinks to 40 % of the closest corner spacing.
+  double spacing_px = 1e9;
+  for (int r = 0; r < board.rows; ++r) {
+    for (int c = 0; c < board.cols; ++c) {
+      const cv::Point2f& p = corners[static_cast<std::size_t>(r * board.cols + c)];
+      if (c + 1 < board.cols) {
+        spacing_px = std::min(spacing_px, static_cast<double>(cv::norm(p - corners[static_cast<std::size_t>(r * board.cols + c + 1)])));
+      }
+      if (r + 1 < board.rows) {
+        spacing_px = std::min(spacing_px, static_cast<double>(cv::norm(p - corners[static_cast<std::size_t>((r + 1) * board.cols + c)])));
+      }
+    }
+  }
+  const int half = std::clamp(static_cast<int>(0.4 * spacing_px), 2, 11);
+  cv::cornerSubPix(img, corners, cv::Size(half, half), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
   px.reserve(corners.size());
   for (const cv::Point2f& c : corners) {
