@@ -14,6 +14,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev python3
   # simulator (sim/world): Embree 3 ray casting, Assimp site-model loading
   libembree-dev libassimp-dev
+  # saflip-calib (calib/): Ceres 2.1 for the bundle adjustment and extrinsic solve; OpenCV for
+  # chessboard detection only (libopencv-dev ships the CMake config; calib3d, imgproc, imgcodecs)
+  libceres-dev
+  libopencv-dev
   # HIL tests (tests/hil): User-Mode Linux gives a kernel with vcan where the host has no CAN;
   # can-utils (cansend/candump) for interoperation; iproute2 (`ip`) creates the vcan link
   user-mode-linux can-utils iproute2

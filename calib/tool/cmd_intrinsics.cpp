@@ -47,12 +47,14 @@ void print_summary(const CalibrationRecord& rec) {
   std::printf("  projection 1-sigma: centre %.3f px, image corners up to %.3f px; coverage %.0f %%\n",
               rec.quality.projection.centre_px, rec.quality.projection.corners_max_px, 100.0 * rec.quality.coverage);
   for (int i : rec.quality.outlier_views) {
-    std::printf("  outlier view: %s (%.3f px, median %.3f px)%s\n", rec.used.views[static_cast<std::size_t>(i)].image.c_str(),
+    std::printf("  outlier view: %s (%.3f px, median %.3f px)%s\n",
+                rec.used.views[static_cast<std::size_t>(i)].image.c_str(),
                 rec.result.view_rms_px[static_cast<std::size_t>(i)], rec.quality.median_view_rms_px,
                 " - rerun with --reject-outliers to drop it");
   }
   for (std::size_t i = 0; i < rec.dropped_outliers.size(); ++i) {
-    std::printf("  dropped outlier view: %s (%.3f px)\n", rec.dropped_outliers[i].c_str(), rec.dropped_outlier_rms_px[i]);
+    std::printf("  dropped outlier view: %s (%.3f px)\n", rec.dropped_outliers[i].c_str(),
+                rec.dropped_outlier_rms_px[i]);
   }
   for (const auto& w : rec.quality.warnings) {
     std::printf("  warning: %s\n", w.c_str());
@@ -109,8 +111,8 @@ int run(const IntrinsicsArgs& a) {
   }
   if (set.views.size() < 3) {
     std::cerr << who << "only " << set.views.size()
-              << " view(s) show the board; a calibration needs at least 3 (and the gate asks for "
-              << a.gates.min_views << ")\n";
+              << " view(s) show the board; a calibration needs at least 3 (and the gate asks for " << a.gates.min_views
+              << ")\n";
     return kExitBadInput;
   }
   rec.camera_name = a.camera_name.empty() ? std::filesystem::path(a.output).stem().string() : a.camera_name;
@@ -129,8 +131,9 @@ int run(const IntrinsicsArgs& a) {
     }
     set = without_views(set, q.outlier_views);
     if (set.views.size() < 3 || !solve_intrinsics(set, opt, res, error)) {
-      std::cerr << who << "after dropping the outlier views: "
-                << (error.empty() ? "fewer than 3 views are left" : error) << "\n";
+      std::cerr << who
+                << "after dropping the outlier views: " << (error.empty() ? "fewer than 3 views are left" : error)
+                << "\n";
       return kExitBadInput;
     }
     q = assess(set, opt, res, a.gates);
@@ -160,8 +163,7 @@ int run(const IntrinsicsArgs& a) {
 void add_intrinsics_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<IntrinsicsArgs>();
   auto* cmd = app.add_subcommand("intrinsics", "Calibrate a camera's intrinsics from chessboard images");
-  cmd->add_option("--images", args->images,
-                  "Images: glob patterns ('DIR/*.jpg', quoted), directories or files");
+  cmd->add_option("--images", args->images, "Images: glob patterns ('DIR/*.jpg', quoted), directories or files");
   cmd->add_option("--corners", args->corners,
                   "Corners file: written after detection with --images, read instead of detecting without");
   cmd->add_option("--board", args->board, "Inner corners COLSxROWS")->capture_default_str();
@@ -172,17 +174,18 @@ void add_intrinsics_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--fix-principal-point", args->fix_principal_point, "Hold the principal point at the image centre");
   cmd->add_flag("--fix-k3", args->fix_k3, "Hold k3 = 0 (advised for lenses under about 70 degrees)");
   cmd->add_flag("--reject-outliers", args->reject_outliers, "Drop outlier views and solve again");
-  cmd->add_option("--output", args->output, "Camera file to write (ROS camera_info YAML + saflip section)")
-      ->required();
+  cmd->add_option("--output", args->output, "Camera file to write (ROS camera_info YAML + saflip section)")->required();
   cmd->add_option("--report", args->report, "report.html to write");
   cmd->add_option("--camera-name", args->camera_name, "camera_name in the file (default: the output's stem)");
-  cmd->add_option("--max-rms-px", args->gates.max_rms_px, "Gate: overall RMS")->capture_default_str()->check(
-      CLI::PositiveNumber);
+  cmd->add_option("--max-rms-px", args->gates.max_rms_px, "Gate: overall RMS")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--min-coverage", args->gates.min_coverage, "Gate: fraction of the coverage grid with corners")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--min-views", args->gates.min_views, "Gate: views used")->capture_default_str()->check(
-      CLI::Range(3, 100000));
+  cmd->add_option("--min-views", args->gates.min_views, "Gate: views used")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 100000));
   cmd->add_option("--min-tilt-deg", args->gates.min_tilt_deg, "A view counts as tilted from this angle")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 89.0));

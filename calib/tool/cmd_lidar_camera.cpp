@@ -41,11 +41,12 @@ void matrix(YAML::Emitter& e, const char* key, const Eigen::Matrix4d& T) {
     }
   }
   e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rows" << YAML::Value << 4
-    << YAML::Key << "cols" << YAML::Value << 4 << YAML::Key << "data" << YAML::Value << YAML::Flow << d
-    << YAML::EndMap;
+    << YAML::Key << "cols" << YAML::Value << 4 << YAML::Key << "data" << YAML::Value << YAML::Flow << d << YAML::EndMap;
 }
 
-std::vector<double> vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+std::vector<double> vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 int run(const LidarCameraArgs& a) {
   const char* who = "saflip-calib lidar-camera: ";
@@ -69,7 +70,8 @@ int run(const LidarCameraArgs& a) {
   }
   SegmentOptions seg;
   if (!a.region.empty()) {
-    if (a.region.size() != 6 || a.region[0] >= a.region[1] || a.region[2] >= a.region[3] || a.region[4] >= a.region[5]) {
+    if (a.region.size() != 6 || a.region[0] >= a.region[1] || a.region[2] >= a.region[3] ||
+        a.region[4] >= a.region[5]) {
       std::cerr << who << "--region: expected XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX (LiDAR frame, metres, each min < max)\n";
       return kExitBadInput;
     }
@@ -186,10 +188,10 @@ int run(const LidarCameraArgs& a) {
     const double d = 3.14159265358979323846 / 180.0;
     const auto& m = a.camera_mount;
     Eigen::Isometry3d T_base_body = Eigen::Isometry3d::Identity();
-    T_base_body.linear() = (Eigen::AngleAxisd(m[5] * d, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(m[4] * d, Eigen::Vector3d::UnitY()) *
-                            Eigen::AngleAxisd(m[3] * d, Eigen::Vector3d::UnitX()))
-                               .toRotationMatrix();
+    T_base_body.linear() =
+        (Eigen::AngleAxisd(m[5] * d, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(m[4] * d, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(m[3] * d, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     T_base_body.translation() = Eigen::Vector3d(m[0], m[1], m[2]);
     // Optical axes in the camera body (FLU, looking along x): x right = -y, y down = -z, z = x.
     Eigen::Isometry3d T_body_optical = Eigen::Isometry3d::Identity();

@@ -40,7 +40,9 @@ Result calib(const std::string& args) {
   return r;
 }
 
-std::string left(const std::string& name) { return std::string(SAFLIP_SHARED_DATA) + "/calib/opencv-left/" + name; }
+std::string left(const std::string& name) {
+  return std::string(SAFLIP_SHARED_DATA) + "/calib/opencv-left/" + name;
+}
 
 std::string work(const std::string& name) {
   const fs::path dir = fs::path(::testing::TempDir()) / "saflip_calib_cli";

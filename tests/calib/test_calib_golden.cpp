@@ -69,8 +69,8 @@ OpenCvResult opencv_calibrate(const CornerSet& set, int flags) {
   std::vector<cv::Mat> tv;
   cv::Mat std_ext;
   cv::Mat per_view;
-  r.rms = cv::calibrateCamera(obj, img, cv::Size(set.width_px, set.height_px), r.K, r.dist, rv, tv,
-                              r.std_intrinsics, std_ext, per_view, flags);
+  r.rms = cv::calibrateCamera(obj, img, cv::Size(set.width_px, set.height_px), r.K, r.dist, rv, tv, r.std_intrinsics,
+                              std_ext, per_view, flags);
   return r;
 }
 

@@ -49,11 +49,11 @@ TEST(IntrinsicsSynthetic, GivenRenderedBoardsThroughAKnownCamera_WhenCalibrated_
   const sim::BoardTarget target{9, 6, 0.025, 0.02};
   // Tilted about both axes, the board reaching into every part of the image.
   const std::vector<Eigen::Isometry3d> poses = {
-      pose(0, 0, 0, {0.0, 0.0, 0.40}),         pose(30, 0, 0, {0.0, 0.05, 0.42}),
-      pose(-30, 0, 5, {0.0, -0.05, 0.42}),     pose(0, 35, 0, {0.06, 0.0, 0.42}),
-      pose(0, -35, -5, {-0.06, 0.0, 0.42}),    pose(20, 25, 10, {0.09, 0.07, 0.45}),
+      pose(0, 0, 0, {0.0, 0.0, 0.40}),           pose(30, 0, 0, {0.0, 0.05, 0.42}),
+      pose(-30, 0, 5, {0.0, -0.05, 0.42}),       pose(0, 35, 0, {0.06, 0.0, 0.42}),
+      pose(0, -35, -5, {-0.06, 0.0, 0.42}),      pose(20, 25, 10, {0.09, 0.07, 0.45}),
       pose(-20, -25, -10, {-0.09, -0.07, 0.45}), pose(25, -20, 3, {-0.1, 0.07, 0.45}),
-      pose(-25, 20, -3, {0.1, -0.07, 0.45}),   pose(10, 10, 90, {0.0, 0.0, 0.36}),
+      pose(-25, 20, -3, {0.1, -0.07, 0.45}),     pose(10, 10, 90, {0.0, 0.0, 0.36}),
   };
   const std::string dir = ::testing::TempDir() + "saflip_intrinsics_synthetic";
   std::filesystem::create_directories(dir);
@@ -76,10 +76,11 @@ TEST(IntrinsicsSynthetic, GivenRenderedBoardsThroughAKnownCamera_WhenCalibrated_
   SolveOptions opt;  // OpenCV's default model: 5 coefficients
   SolveResult res;
   ASSERT_TRUE(solve_intrinsics(set, opt, res, error)) << error;
-  std::printf("synthetic: %zu views, RMS %.4f px, fx error %.4f %%, fy error %.4f %%, cx error %.3f px, cy error "
-              "%.3f px\n",
-              set.views.size(), res.rms_px, 100.0 * (res.camera.fx - truth.fx) / truth.fx,
-              100.0 * (res.camera.fy - truth.fy) / truth.fy, res.camera.cx - truth.cx, res.camera.cy - truth.cy);
+  std::printf(
+      "synthetic: %zu views, RMS %.4f px, fx error %.4f %%, fy error %.4f %%, cx error %.3f px, cy error "
+      "%.3f px\n",
+      set.views.size(), res.rms_px, 100.0 * (res.camera.fx - truth.fx) / truth.fx,
+      100.0 * (res.camera.fy - truth.fy) / truth.fy, res.camera.cx - truth.cx, res.camera.cy - truth.cy);
   EXPECT_LT(res.rms_px, 0.2);
   EXPECT_NEAR(res.camera.fx, truth.fx, 1e-3 * truth.fx);
   EXPECT_NEAR(res.camera.fy, truth.fy, 1e-3 * truth.fy);

@@ -63,7 +63,7 @@ Eigen::Matrix4d matrix(const YAML::Node& n) {
 }
 
 struct Errors {
-  Eigen::Vector3d rot_deg;   // rotation vector of R_est R_true^T, degrees
+  Eigen::Vector3d rot_deg;  // rotation vector of R_est R_true^T, degrees
   Eigen::Vector3d trans_m;
   Eigen::Vector3d rot_std_deg;
   Eigen::Vector3d trans_std_m;

@@ -18,10 +18,10 @@ using config::detail::Reader;
 bool read_matrix(Reader& r, const YAML::Node& root, const char* key, int rows, int cols_min, int cols_max,
                  std::vector<double>& out) {
   const YAML::Node n = root[key];
-  const std::string expected = "{rows: " + std::to_string(rows) + ", cols: " +
-                               (cols_min == cols_max ? std::to_string(cols_min)
-                                                     : std::to_string(cols_min) + ".." + std::to_string(cols_max)) +
-                               ", data: [numbers, row-major]}";
+  const std::string expected =
+      "{rows: " + std::to_string(rows) + ", cols: " +
+      (cols_min == cols_max ? std::to_string(cols_min) : std::to_string(cols_min) + ".." + std::to_string(cols_max)) +
+      ", data: [numbers, row-major]}";
   if (!n) {
     return r.fail_missing(key, expected);
   }

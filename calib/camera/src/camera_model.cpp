@@ -84,7 +84,8 @@ bool unproject_fisheye(const Intrinsics& cam, double xd, double yd, std::array<d
     return false;
   }
   const double t2 = theta * theta;
-  const double residual = theta * (1.0 + t2 * (cam.dist[0] + t2 * (cam.dist[1] + t2 * (cam.dist[2] + t2 * cam.dist[3])))) - theta_d;
+  const double residual =
+      theta * (1.0 + t2 * (cam.dist[0] + t2 * (cam.dist[1] + t2 * (cam.dist[2] + t2 * cam.dist[3])))) - theta_d;
   if (std::abs(residual) > 1e-9) {
     return false;
   }
@@ -101,7 +102,9 @@ double angle_between_deg(const std::array<double, 3>& a, const std::array<double
 
 }  // namespace
 
-const char* to_string(Model m) { return m == Model::kFisheye ? "fisheye" : "pinhole-radtan"; }
+const char* to_string(Model m) {
+  return m == Model::kFisheye ? "fisheye" : "pinhole-radtan";
+}
 
 bool unproject(const Intrinsics& cam, double u, double v, std::array<double, 3>& ray) {
   if (!(cam.fx > 0.0 && cam.fy > 0.0)) {

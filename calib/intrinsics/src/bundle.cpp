@@ -97,8 +97,9 @@ bool solve_intrinsics(const CornerSet& set, const SolveOptions& opt, SolveResult
   SolveResult res;
   const Eigen::Vector2d centre((set.width_px - 1) * 0.5, (set.height_px - 1) * 0.5);
   if (!zhang_initial_guess(set, opt.fix_aspect_ratio, opt.fix_principal_point ? &centre : nullptr, res.initial)) {
-    error = "the closed-form initial guess found no camera: the views are degenerate (too few, or all the board "
-            "at one attitude)";
+    error =
+        "the closed-form initial guess found no camera: the views are degenerate (too few, or all the board "
+        "at one attitude)";
     return false;
   }
   // Which of the 5 distortion slots are free.
@@ -183,8 +184,15 @@ bool solve_intrinsics(const CornerSet& set, const SolveOptions& opt, SolveResult
   base.width_px = set.width_px;
   base.height_px = set.height_px;
   res.camera = camera_from_parameters(base, opt, params);
-  res.is_free = {true, !opt.fix_aspect_ratio, !opt.fix_principal_point, !opt.fix_principal_point,
-                 dist_free[0], dist_free[1], dist_free[2], dist_free[3], dist_free[4]};
+  res.is_free = {true,
+                 !opt.fix_aspect_ratio,
+                 !opt.fix_principal_point,
+                 !opt.fix_principal_point,
+                 dist_free[0],
+                 dist_free[1],
+                 dist_free[2],
+                 dist_free[3],
+                 dist_free[4]};
 
   // Residuals per corner and view.
   double sum_sq = 0.0;
@@ -197,7 +205,11 @@ bool solve_intrinsics(const CornerSet& set, const SolveOptions& opt, SolveResult
     double view_sq = 0.0;
     for (int c = 0; c < set.board.corner_count(); ++c) {
       const Eigen::Vector3d P = set.board.corner_m(c);
-      const CornerCost cc{opt.model, opt.fix_aspect_ratio, P.x(), P.y(), set.views[i].px[static_cast<std::size_t>(c)].x(),
+      const CornerCost cc{opt.model,
+                          opt.fix_aspect_ratio,
+                          P.x(),
+                          P.y(),
+                          set.views[i].px[static_cast<std::size_t>(c)].x(),
                           set.views[i].px[static_cast<std::size_t>(c)].y()};
       double rr[2] = {NAN, NAN};
       cc(k.data(), d.data(), q[i].data(), t[i].data(), rr);

@@ -123,8 +123,8 @@ std::string camera_yaml(const CalibrationRecord& rec) {
   e << YAML::EndSeq;
   e << YAML::Key << "dropped_outliers" << YAML::Value << YAML::BeginSeq;
   for (std::size_t i = 0; i < rec.dropped_outliers.size(); ++i) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "image" << YAML::Value << rec.dropped_outliers[i]
-      << YAML::Key << "rms_px" << YAML::Value << rec.dropped_outlier_rms_px[i] << YAML::EndMap;
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "image" << YAML::Value << rec.dropped_outliers[i] << YAML::Key
+      << "rms_px" << YAML::Value << rec.dropped_outlier_rms_px[i] << YAML::EndMap;
   }
   e << YAML::EndSeq;
   e << YAML::Key << "images_without_board" << YAML::Value << YAML::BeginSeq;

@@ -8,8 +8,8 @@
 
 namespace saflip::calib {
 
-bool detect_in_image(const std::string& path, const BoardSpec& board, std::vector<Eigen::Vector2d>& px,
-                     int& width_px, int& height_px, std::string& error) {
+bool detect_in_image(const std::string& path, const BoardSpec& board, std::vector<Eigen::Vector2d>& px, int& width_px,
+                     int& height_px, std::string& error) {
   px.clear();
   cv::Mat img;
   try {
@@ -40,10 +40,12 @@ bool detect_in_image(const std::string& path, const BoardSpec& board, std::vecto
     for (int c = 0; c < board.cols; ++c) {
       const cv::Point2f& p = corners[static_cast<std::size_t>(r * board.cols + c)];
       if (c + 1 < board.cols) {
-        spacing_px = std::min(spacing_px, static_cast<double>(cv::norm(p - corners[static_cast<std::size_t>(r * board.cols + c + 1)])));
+        spacing_px = std::min(
+            spacing_px, static_cast<double>(cv::norm(p - corners[static_cast<std::size_t>(r * board.cols + c + 1)])));
       }
       if (r + 1 < board.rows) {
-        spacing_px = std::min(spacing_px, static_cast<double>(cv::norm(p - corners[static_cast<std::size_t>((r + 1) * board.cols + c)])));
+        spacing_px = std::min(
+            spacing_px, static_cast<double>(cv::norm(p - corners[static_cast<std::size_t>((r + 1) * board.cols + c)])));
       }
     }
   }

@@ -50,8 +50,8 @@ ProjectionUncertainty projection_uncertainty(const SolveOptions& opt, const Solv
     return pu;
   }
   const camera::Intrinsics& cam = res.camera;
-  std::array<double, 9> p0 = {cam.fx, cam.fy, cam.cx, cam.cy, cam.dist[0], cam.dist[1],
-                              cam.dist[2], cam.dist[3], cam.dist[4]};
+  std::array<double, 9> p0 = {cam.fx,      cam.fy,      cam.cx,      cam.cy,     cam.dist[0],
+                              cam.dist[1], cam.dist[2], cam.dist[3], cam.dist[4]};
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const double u = -0.5 + cam.width_px * c / static_cast<double>(cols - 1);
@@ -140,10 +140,10 @@ Quality assess(const CornerSet& set, const SolveOptions& opt, const SolveResult&
   for (std::size_t i = 0; i < set.views.size(); ++i) {
     for (std::size_t c = 0; c < set.views[i].px.size(); ++c) {
       const Eigen::Vector2d& x = set.views[i].px[c];
-      const int gc = std::clamp(static_cast<int>((x.x() + 0.5) / set.width_px * qo.coverage_cols), 0,
-                                qo.coverage_cols - 1);
-      const int gr = std::clamp(static_cast<int>((x.y() + 0.5) / set.height_px * qo.coverage_rows), 0,
-                                qo.coverage_rows - 1);
+      const int gc =
+          std::clamp(static_cast<int>((x.x() + 0.5) / set.width_px * qo.coverage_cols), 0, qo.coverage_cols - 1);
+      const int gr =
+          std::clamp(static_cast<int>((x.y() + 0.5) / set.height_px * qo.coverage_rows), 0, qo.coverage_rows - 1);
       ++q.coverage_counts[static_cast<std::size_t>(gr * qo.coverage_cols + gc)];
       if (res.residual_px[i][c].norm() > 3.0 * res.rms_px) {
         ++q.corner_outliers;
@@ -159,18 +159,20 @@ Quality assess(const CornerSet& set, const SolveOptions& opt, const SolveResult&
                            res.rms_px, qo.max_rms_px));
   }
   if (q.coverage < qo.min_coverage) {
-    q.failed.push_back(fmt("corners cover %.0f %% of the image grid, the gate is %.0f %%: show the board near the "
-                           "edges and corners of the image too",
-                           100.0 * q.coverage, 100.0 * qo.min_coverage));
+    q.failed.push_back(
+        fmt("corners cover %.0f %% of the image grid, the gate is %.0f %%: show the board near the "
+            "edges and corners of the image too",
+            100.0 * q.coverage, 100.0 * qo.min_coverage));
   }
   if (static_cast<int>(set.views.size()) < qo.min_views) {
     q.failed.push_back(fmt("%zu views used, the gate is %d", set.views.size(), qo.min_views));
   }
   if (q.tilted_views < qo.min_tilted_views || q.tilt_axis_spread_deg < qo.min_tilt_axis_spread_deg) {
-    q.failed.push_back(fmt("%d views tilted by at least %.0f deg, about axes spread over %.0f deg: tilt the "
-                           "board both left-right and up-down (the focal length is unobservable from fronto-parallel "
-                           "views)",
-                           q.tilted_views, qo.min_tilt_deg, q.tilt_axis_spread_deg));
+    q.failed.push_back(
+        fmt("%d views tilted by at least %.0f deg, about axes spread over %.0f deg: tilt the "
+            "board both left-right and up-down (the focal length is unobservable from fronto-parallel "
+            "views)",
+            q.tilted_views, qo.min_tilt_deg, q.tilt_axis_spread_deg));
   }
   if (!res.covariance_ok) {
     q.warnings.push_back("the covariance could not be computed (a parameter is unobservable from these views)");
@@ -190,8 +192,9 @@ Quality assess(const CornerSet& set, const SolveOptions& opt, const SolveResult&
           // fx-fy: narrow views cannot tell the two focal lengths apart; k2-k3: the polynomial has
           // more terms than a lens under about 70 degrees needs.
           const char* advice = a == 0 && b == 1 ? "--fix-aspect-ratio if the pixels are square"
-                               : b == 8 && opt.model == camera::Model::kPinholeRadtan ? "--fix-k3"
-                               : "more tilted views near the image edges";
+                               : b == 8 && opt.model == camera::Model::kPinholeRadtan
+                                   ? "--fix-k3"
+                                   : "more tilted views near the image edges";
           std::snprintf(buf, sizeof buf, "%s and %s are correlated (%.2f): consider %s",
                         names[static_cast<std::size_t>(a)], names[static_cast<std::size_t>(b)], rho, advice);
           q.warnings.emplace_back(buf);

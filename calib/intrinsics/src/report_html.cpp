@@ -55,9 +55,9 @@ void view_rms_svg(std::ostringstream& h, const CalibrationRecord& rec) {
   h << "<svg width='" << width << "' height='" << height << "' xmlns='http://www.w3.org/2000/svg'>";
   for (std::size_t i = 0; i < v.size(); ++i) {
     const double x0 = 50.0 + bar * static_cast<double>(i);
-    h << "<rect x='" << num(x0 + 3, 1) << "' y='" << num(y(v[i].rms_px), 1) << "' width='" << bar - 6
-      << "' height='" << num(180.0 - y(v[i].rms_px), 1) << "' fill='" << (v[i].outlier ? "#c33" : "#47a")
-      << "'><title>" << escape(rec.used.views[i].image) << ": " << num(v[i].rms_px) << " px</title></rect>";
+    h << "<rect x='" << num(x0 + 3, 1) << "' y='" << num(y(v[i].rms_px), 1) << "' width='" << bar - 6 << "' height='"
+      << num(180.0 - y(v[i].rms_px), 1) << "' fill='" << (v[i].outlier ? "#c33" : "#47a") << "'><title>"
+      << escape(rec.used.views[i].image) << ": " << num(v[i].rms_px) << " px</title></rect>";
     h << "<text x='" << num(x0 + bar / 2.0, 1) << "' y='196' font-size='9' text-anchor='middle'>" << i << "</text>";
   }
   const double thr = rec.gates.outlier_ratio * rec.quality.median_view_rms_px;

@@ -184,8 +184,8 @@ bool find_board_points(const std::vector<Eigen::Vector3f>& scan, double board_w_
       // The scan lines' principal axes need not follow the board's edges (a board turned about
       // its normal): no extent may exceed the board's diagonal, and the patch must fill enough.
       const double diagonal = std::hypot(W, H) + opt.size_tolerance_m;
-      const bool fits = ext.x() <= diagonal && ext.y() <= diagonal && ext.x() >= opt.min_fill * W &&
-                        ext.y() >= opt.min_fill * H;
+      const bool fits =
+          ext.x() <= diagonal && ext.y() <= diagonal && ext.x() >= opt.min_fill * W && ext.y() >= opt.min_fill * H;
       if (!fits) {
         char buf[120];
         std::snprintf(buf, sizeof buf, "%s%.2f x %.2f m (%zu points)", tried.empty() ? "" : ", ", ext.x(), ext.y(),

@@ -132,7 +132,8 @@ Eigen::Vector3d RayGrid::ray(double u, double v) const {
     return rays_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w + 1) + static_cast<std::size_t>(x)]
         .cast<double>();
   };
-  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) + fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+         fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
 }
 
 void render_board(const RayGrid& rays, const BoardTarget& board, const Eigen::Isometry3d& T_camera_board,
@@ -190,7 +191,8 @@ bool write_png_grey(const std::string& path, int width, int height, const std::v
     z.push_back(static_cast<std::uint8_t>(n >> 8U));
     z.push_back(static_cast<std::uint8_t>(~n & 0xFFU));
     z.push_back(static_cast<std::uint8_t>((~n >> 8U) & 0xFFU));
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos), raw.begin() + static_cast<std::ptrdiff_t>(pos + n));
+    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos),
+             raw.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
   } while (pos < raw.size());
   std::uint32_t a = 1;

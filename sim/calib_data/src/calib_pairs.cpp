@@ -16,7 +16,8 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 Eigen::Matrix3d rpy(double roll_rad, double pitch_rad, double yaw_rad) {
-  return (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -64,8 +65,8 @@ bool board_in_image(const camera::Intrinsics& cam, const BoardTarget& b, const E
     const Eigen::Vector3d p = T_camera_board * P;
     double u = 0;
     double v = 0;
-    if (!camera::project(cam.model, k, cam.dist.data(), p.data(), u, v) || u < 10 || v < 10 ||
-        u > cam.width_px - 11 || v > cam.height_px - 11) {
+    if (!camera::project(cam.model, k, cam.dist.data(), p.data(), u, v) || u < 10 || v < 10 || u > cam.width_px - 11 ||
+        v > cam.height_px - 11) {
       return false;
     }
   }
@@ -152,7 +153,8 @@ bool write_calib_data(const CalibDataOptions& opt, std::string& error) {
   Rng rng(opt.seed);
   std::string truth = "version: 1\n# saflip sim calib-data: the truth behind the pairs in this folder\n";
   char buf[256];
-  std::snprintf(buf, sizeof buf, "seed: %llu\nrange_noise_m: %g\nboard: {cols: %d, rows: %d, square_m: %g, border_m: %g}\n",
+  std::snprintf(buf, sizeof buf,
+                "seed: %llu\nrange_noise_m: %g\nboard: {cols: %d, rows: %d, square_m: %g, border_m: %g}\n",
                 static_cast<unsigned long long>(opt.seed), opt.range_noise_m, opt.board.cols, opt.board.rows,
                 opt.board.square_m, opt.board.border_m);
   truth += buf;
@@ -191,8 +193,9 @@ bool write_calib_data(const CalibDataOptions& opt, std::string& error) {
       for (float el_deg : vertical) {
         const double el = static_cast<double>(el_deg) * kDegToRad;
         Ray r;
-        r.direction = Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(az)),
-                                      static_cast<float>(std::cos(el) * std::sin(az)), static_cast<float>(std::sin(el)));
+        r.direction =
+            Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(az)),
+                            static_cast<float>(std::cos(el) * std::sin(az)), static_cast<float>(std::sin(el)));
         r.t_max = 100.0F;
         rays_l.push_back(r);
       }

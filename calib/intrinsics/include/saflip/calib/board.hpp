@@ -15,9 +15,7 @@ struct BoardSpec {
   double square_m = 0.0;
   [[nodiscard]] int corner_count() const { return cols * rows; }
   /// Board-frame position of corner i (z = 0).
-  [[nodiscard]] Eigen::Vector3d corner_m(int i) const {
-    return {(i % cols) * square_m, (i / cols) * square_m, 0.0};
-  }
+  [[nodiscard]] Eigen::Vector3d corner_m(int i) const { return {(i % cols) * square_m, (i / cols) * square_m, 0.0}; }
 };
 
 /// Parses "COLSxROWS" (inner corners, each 2..100, unequal: a square board's corner order is

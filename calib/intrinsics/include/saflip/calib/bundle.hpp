@@ -19,10 +19,10 @@ namespace saflip::calib {
 struct SolveOptions {
   camera::Model model = camera::Model::kPinholeRadtan;
   int distortion_count = 5;
-  bool fix_aspect_ratio = false;    ///< fy = fx (OpenCV's CALIB_FIX_ASPECT_RATIO with no guess)
-  bool fix_principal_point = false; ///< at the image centre (CALIB_FIX_PRINCIPAL_POINT)
-  bool fix_k3 = false;              ///< k3 = 0 (CALIB_FIX_K3); same as 4 coefficients
-  bool covariance = true;           ///< compute the standard deviations (Ceres' covariance)
+  bool fix_aspect_ratio = false;     ///< fy = fx (OpenCV's CALIB_FIX_ASPECT_RATIO with no guess)
+  bool fix_principal_point = false;  ///< at the image centre (CALIB_FIX_PRINCIPAL_POINT)
+  bool fix_k3 = false;               ///< k3 = 0 (CALIB_FIX_K3); same as 4 coefficients
+  bool covariance = true;            ///< compute the standard deviations (Ceres' covariance)
   int max_iterations = 100;
   int threads = 1;
 };
@@ -38,21 +38,21 @@ std::array<const char*, 9> parameter_names(camera::Model m);
 
 struct SolveResult {
   camera::Intrinsics camera;
-  ZhangGuess initial;                       ///< the closed-form start
-  std::vector<ViewPose> poses;              ///< one per view
+  ZhangGuess initial;                                     ///< the closed-form start
+  std::vector<ViewPose> poses;                            ///< one per view
   std::vector<std::vector<Eigen::Vector2d>> residual_px;  ///< per view, per corner: projected - detected
-  std::vector<double> view_rms_px;          ///< sqrt(mean |r|^2) per view (OpenCV's per-view error)
-  double rms_px = 0.0;                      ///< sqrt(sum |r|^2 / corners) (OpenCV's RMS)
+  std::vector<double> view_rms_px;                        ///< sqrt(mean |r|^2) per view (OpenCV's per-view error)
+  double rms_px = 0.0;                                    ///< sqrt(sum |r|^2 / corners) (OpenCV's RMS)
   int corners = 0;
   int free_parameters = 0;
   int iterations = 0;
   bool converged = false;
-  std::string solver_report;                ///< Ceres' one-line summary
+  std::string solver_report;  ///< Ceres' one-line summary
   /// Covariance of the 9 ambient intrinsics (fixed ones zero), scaled by the residual variance
   /// sigma^2 = |r|^2 / (residuals - free parameters). Valid when `covariance_ok`.
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
   bool covariance_ok = false;
-  std::array<double, 9> std_dev{};          ///< sqrt of the covariance's diagonal
+  std::array<double, 9> std_dev{};  ///< sqrt of the covariance's diagonal
   std::array<bool, 9> is_free{};
 };
 

@@ -17,7 +17,7 @@ struct CalibrationRecord {
   std::string camera_name;
   SolveOptions options;
   QualityOptions gates;
-  CornerSet used;                         ///< the views the final solve used
+  CornerSet used;  ///< the views the final solve used
   SolveResult result;
   Quality quality;
   std::vector<std::string> images_without_board;

@@ -19,8 +19,8 @@ namespace saflip::calib {
 
 /// What detection did per image.
 struct DetectReport {
-  std::vector<std::string> images;        ///< every image read, in order
-  std::vector<std::string> no_board;      ///< images in which the board was not found
+  std::vector<std::string> images;    ///< every image read, in order
+  std::vector<std::string> no_board;  ///< images in which the board was not found
 };
 
 /// Detects the board in every image (sorted by name). Fails, naming the file, on an image that
@@ -32,8 +32,8 @@ bool detect_corners(const std::vector<std::string>& image_paths, const BoardSpec
 
 /// Corners of one image; false when the board is not found. `error` is set only when the image
 /// cannot be read (then the return is false too). Used by `check`.
-bool detect_in_image(const std::string& path, const BoardSpec& board, std::vector<Eigen::Vector2d>& px,
-                     int& width_px, int& height_px, std::string& error);
+bool detect_in_image(const std::string& path, const BoardSpec& board, std::vector<Eigen::Vector2d>& px, int& width_px,
+                     int& height_px, std::string& error);
 
 bool write_corners_file(const std::string& path, const CornerSet& set, std::string& error);
 /// Reads and validates a corners file; `error` names the file and line.

@@ -11,14 +11,14 @@
 namespace saflip::calib {
 
 struct QualityOptions {
-  double outlier_ratio = 3.0;       ///< a view whose RMS exceeds this times the median is an outlier
-  double max_rms_px = 1.0;          ///< gate: overall RMS
-  int coverage_cols = 8;            ///< coverage grid over the image
+  double outlier_ratio = 3.0;  ///< a view whose RMS exceeds this times the median is an outlier
+  double max_rms_px = 1.0;     ///< gate: overall RMS
+  int coverage_cols = 8;       ///< coverage grid over the image
   int coverage_rows = 6;
-  double min_coverage = 0.5;        ///< gate: fraction of grid cells holding a corner of a used view
-  int min_views = 8;                ///< gate: views used
-  double min_tilt_deg = 15.0;       ///< a view is tilted when its board normal is this far off the axis
-  int min_tilted_views = 3;         ///< gate: that many tilted views ...
+  double min_coverage = 0.5;               ///< gate: fraction of grid cells holding a corner of a used view
+  int min_views = 8;                       ///< gate: views used
+  double min_tilt_deg = 15.0;              ///< a view is tilted when its board normal is this far off the axis
+  int min_tilted_views = 3;                ///< gate: that many tilted views ...
   double min_tilt_axis_spread_deg = 30.0;  ///< ... about tilt axes at least this far apart
 };
 
@@ -38,7 +38,7 @@ struct ProjectionUncertainty {
   int rows = 5;
   std::vector<double> sigma_px;  ///< rows * cols, row-major, from the top-left corner
   double centre_px = 0.0;
-  double corners_max_px = 0.0;   ///< worst of the four image corners
+  double corners_max_px = 0.0;  ///< worst of the four image corners
   double max_px = 0.0;
 };
 
@@ -52,8 +52,8 @@ struct Quality {
   int tilted_views = 0;
   double tilt_axis_spread_deg = 0.0;
   ProjectionUncertainty projection;
-  std::vector<std::string> failed;   ///< a reason per failed gate; empty: passed
-  std::vector<std::string> warnings; ///< e.g. strongly correlated parameters
+  std::vector<std::string> failed;    ///< a reason per failed gate; empty: passed
+  std::vector<std::string> warnings;  ///< e.g. strongly correlated parameters
 };
 
 Quality assess(const CornerSet& set, const SolveOptions& opt, const SolveResult& res, const QualityOptions& q);

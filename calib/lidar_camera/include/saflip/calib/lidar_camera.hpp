@@ -24,12 +24,12 @@ struct Plane {
 struct SegmentOptions {
   Eigen::Vector3d region_min_m{0.3, -10.0, -3.0};  ///< LiDAR-frame box the board is searched in
   Eigen::Vector3d region_max_m{10.0, 10.0, 3.0};
-  double inlier_m = 0.03;     ///< RANSAC distance (3 sigma of a VLP-16's 1 cm)
+  double inlier_m = 0.03;  ///< RANSAC distance (3 sigma of a VLP-16's 1 cm)
   int iterations = 400;
-  int max_planes = 6;         ///< planes tried before giving up
+  int max_planes = 6;              ///< planes tried before giving up
   double size_tolerance_m = 0.12;  ///< the patch may exceed the board by this (beam footprint, noise)
-  double min_fill = 0.35;     ///< the patch must span this fraction of the board's width and height
-  double patch_cell_m = 0.2;  ///< points in touching cells of this size form one patch (beam gaps included)
+  double min_fill = 0.35;          ///< the patch must span this fraction of the board's width and height
+  double patch_cell_m = 0.2;       ///< points in touching cells of this size form one patch (beam gaps included)
   std::uint64_t seed = 1;
 };
 
@@ -43,18 +43,18 @@ Plane fit_plane(const std::vector<Eigen::Vector3d>& pts);
 
 struct PairObservation {
   std::string name;
-  Plane camera_plane;                    ///< in the camera frame, from PnP
-  double camera_rms_px = 0.0;            ///< PnP reprojection RMS
+  Plane camera_plane;                      ///< in the camera frame, from PnP
+  double camera_rms_px = 0.0;              ///< PnP reprojection RMS
   std::vector<Eigen::Vector3d> lidar_pts;  ///< the board's points, LiDAR frame
   Plane lidar_plane;
 };
 
 struct ExtrinsicResult {
   Eigen::Isometry3d T_camera_lidar = Eigen::Isometry3d::Identity();
-  double rms_m = 0.0;                                  ///< point-to-plane RMS over all pairs
-  std::vector<double> pair_rms_m;                      ///< per pair
-  Eigen::Vector3d rotation_std_deg = Eigen::Vector3d::Zero();   ///< jackknife over pairs, about camera x, y, z
-  Eigen::Vector3d translation_std_m = Eigen::Vector3d::Zero();  ///< jackknife over pairs
+  double rms_m = 0.0;                                                 ///< point-to-plane RMS over all pairs
+  std::vector<double> pair_rms_m;                                     ///< per pair
+  Eigen::Vector3d rotation_std_deg = Eigen::Vector3d::Zero();         ///< jackknife over pairs, about camera x, y, z
+  Eigen::Vector3d translation_std_m = Eigen::Vector3d::Zero();        ///< jackknife over pairs
   Eigen::Vector3d rotation_std_points_deg = Eigen::Vector3d::Zero();  ///< Ceres covariance (per point: optimistic)
   Eigen::Vector3d translation_std_points_m = Eigen::Vector3d::Zero();
   double normal_spread = 0.0;  ///< lambda_min(sum n n^T) / pairs: 0 for parallel boards

@@ -30,9 +30,9 @@ struct BoardTarget {
 };
 
 struct RenderOptions {
-  int supersample = 3;          ///< samples per pixel per axis
-  double blur_sigma_px = 0.7;   ///< Gaussian blur (lens and demosaicing)
-  double noise_grey = 2.0;      ///< 1-sigma sensor noise, grey levels
+  int supersample = 3;         ///< samples per pixel per axis
+  double blur_sigma_px = 0.7;  ///< Gaussian blur (lens and demosaicing)
+  double noise_grey = 2.0;     ///< 1-sigma sensor noise, grey levels
   double white = 215.0;
   double black = 35.0;
   double background = 110.0;

@@ -20,9 +20,9 @@ struct CalibDataOptions {
   std::string output_dir;
   int poses = 12;
   std::uint64_t seed = 1;
-  double range_noise_m = 0.01;     ///< 1 sigma
-  double corner_noise_px = 0.2;    ///< image noise is set so detected corners scatter about this much
-  bool fixed_attitude = false;     ///< every board at the same attitude (a degenerate set, for tests)
+  double range_noise_m = 0.01;   ///< 1 sigma
+  double corner_noise_px = 0.2;  ///< image noise is set so detected corners scatter about this much
+  bool fixed_attitude = false;   ///< every board at the same attitude (a degenerate set, for tests)
   BoardTarget board{8, 6, 0.1, 0.1};
 };
 
