@@ -15,4 +15,5 @@ saflip_add_library(NAME saflip_sim_run
     ${CMAKE_CURRENT_BINARY_DIR}/demo_mission.cpp
   DEPENDS saflip_sim_world saflip_sim_vehicle saflip_sim_scoring saflip_sim_log saflip_sim_report saflip_config
           saflip_rt_cycle saflip_drivers_lidar_source saflip_drivers_velodyne saflip_drivers_dronecan
-          saflip_drivers_can_imu)
+          saflip_drivers_can_imu
+  PRIVATE_DEPENDS saflip_camera)

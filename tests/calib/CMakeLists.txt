@@ -15,3 +15,4 @@ saflip_add_test(NAME test_lidar_camera SOURCES test_lidar_camera.cpp LIBS yaml-c
 target_compile_definitions(test_lidar_camera PRIVATE SAFLIP_CALIB_CLI="$<TARGET_FILE:saflip_calib_cli>"
                                                      SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
 add_dependencies(test_lidar_camera saflip_calib_cli saflip_cli)
+saflip_add_test(NAME test_camera_mission SOURCES test_camera_mission.cpp LIBS saflip_sim_run saflip_camera)

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include "saflip/camera/camera_file.hpp"
+
 namespace saflip::sim {
 namespace {
 
@@ -339,6 +341,36 @@ bool valid_name(const std::string& s) {
   return true;
 }
 
+// `camera: {file: PATH}`: the FOV from a saflip-calib camera file instead of planner.hfov_deg /
+// vfov_deg. The planner takes the raw image's FOV, through the distortion: its footprint and
+// overlap are the images' as taken, and the pinhole formula understates a barrel lens by degrees.
+bool read_camera_fov(Reader& r, const YAML::Node& root, const std::string& base_dir, core::ViewParams& view) {
+  const YAML::Node cam = root["camera"];
+  if (!cam) {
+    return true;
+  }
+  if (!cam.IsMap() || !r.map_keys(cam, "camera", {"file"}) || !cam["file"] || !cam["file"].IsScalar()) {
+    return r.error().empty() ? r.fail(cam, "camera", "expected {file: PATH} naming a saflip-calib camera file") : false;
+  }
+  const YAML::Node planner = root["planner"];
+  if (planner.IsMap() && (planner["hfov_deg"] || planner["vfov_deg"])) {
+    return r.fail(cam, "camera.file", "give the FOV once: either camera.file or planner.hfov_deg/vfov_deg");
+  }
+  std::filesystem::path path(cam["file"].Scalar());
+  if (path.is_relative() && !base_dir.empty()) {
+    path = std::filesystem::path(base_dir) / path;
+  }
+  camera::CameraFile file;
+  std::string error;
+  if (!camera::read_camera_file(path.string(), file, error)) {
+    return r.fail(cam["file"], "camera.file", error);
+  }
+  const camera::PlannerFov fov = camera::planner_fov(file);
+  view.hfov_rad = fov.hfov_deg * kDeg;
+  view.vfov_rad = fov.vfov_deg * kDeg;
+  return true;
+}
+
 }  // namespace
 
 core::Transform LidarSpec::T_base_sensor() const {
@@ -360,9 +392,7 @@ bool parse_sim_mission(const std::string& yaml_text, const std::string& name, co
       return false;
     }
     bool ok = config::read_mission_document(r, root, kSimSections, m.mission);
-    if (ok && root["camera"]) {
-      ok = r.fail(root["camera"], "camera", "not a section: the camera FOV is planner.hfov_deg and planner.vfov_deg");
-    }
+    ok = ok && read_camera_fov(r, root, base_dir, m.mission.params.view);
     ok = ok && read_string(r, root, "name", "", m.name) && read_world(r, root, base_dir, m.world) &&
          read_lidar(r, root, m.lidar) && read_vehicle(r, root, m.vehicle, m.start) && read_sim(r, root, m.sim) &&
          read_roi(r, root, m.roi);
