@@ -58,10 +58,10 @@ std::vector<std::vector<Eigen::Vector3d>> patches(const std::vector<Eigen::Vecto
   auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
     return (x + (1 << 20)) * (std::int64_t{1} << 42) + (y + (1 << 20)) * (std::int64_t{1} << 21) + (z + (1 << 20));
   };
-  auto cell_of = [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / cell_m)), static_cast<int>(std::floor(p.y() / cell_m)),
-                           static_cast<int>(std::floor(p.z() / cell_m)));
-  };
+  // Cells clamped to +-2^19 so the key never overflows, whatever the coordinates (a region of
+  // 100 km at 0.2 m cells is still inside).
+  auto cell = [&](double v) { return static_cast<int>(std::clamp(std::floor(v / cell_m), -524288.0, 524287.0)); };
+  auto cell_of = [&](const Eigen::Vector3d& p) { return Eigen::Vector3i(cell(p.x()), cell(p.y()), cell(p.z())); };
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3i c = cell_of(pts[i]);
     cells[key(c.x(), c.y(), c.z())].push_back(i);
