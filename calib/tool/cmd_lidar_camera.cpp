@@ -124,7 +124,7 @@ int run(const LidarCameraArgs& a) {
     int w = 0;
     int h = 0;
     error.clear();
-    if (!detect_in_image(image, board, px, w, h, error)) {
+    if (!detect_in_image(image, board, px, w, h, error, true)) {
       if (!error.empty()) {
         std::cerr << who << error << "\n";
         return kExitBadInput;

@@ -9,7 +9,7 @@
 namespace saflip::calib {
 
 bool detect_in_image(const std::string& path, const BoardSpec& board, std::vector<Eigen::Vector2d>& px, int& width_px,
-                     int& height_px, std::string& error) {
+                     int& height_px, std::string& error, bool scaled_window) {
   px.clear();
   cv::Mat img;
   try {
@@ -49,7 +49,7 @@ bool detect_in_image(const std::string& path, const BoardSpec& board, std::vecto
       }
     }
   }
-  const int half = std::clamp(static_cast<int>(0.4 * spacing_px), 2, 11);
+  const int half = scaled_window ? std::clamp(static_cast<int>(0.4 * spacing_px), 2, 11) : 11;
   cv::cornerSubPix(img, corners, cv::Size(half, half), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
   px.reserve(corners.size());

@@ -32,8 +32,10 @@ bool detect_corners(const std::vector<std::string>& image_paths, const BoardSpec
 
 /// Corners of one image; false when the board is not found. `error` is set only when the image
 /// cannot be read (then the return is false too). Used by `check`.
+/// `scaled_window`: shrink cornerSubPix's window to the corner spacing (small, far squares); false keeps
+/// OpenCV's sample window (half-size 11) exactly, as `intrinsics` does.
 bool detect_in_image(const std::string& path, const BoardSpec& board, std::vector<Eigen::Vector2d>& px, int& width_px,
-                     int& height_px, std::string& error);
+                     int& height_px, std::string& error, bool scaled_window = false);
 
 bool write_corners_file(const std::string& path, const CornerSet& set, std::string& error);
 /// Reads and validates a corners file; `error` names the file and line.
