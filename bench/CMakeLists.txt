@@ -40,3 +40,8 @@ if(SAFLIP_BUILD_TESTS)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/executive_json_smoke.cmake)
   set_tests_properties(bench_executive_json_smoke PROPERTIES LABELS "unit;bench" TIMEOUT 60)
 endif()
+# BM_CalibSolve/{saflip,opencv}: the intrinsics solve beside OpenCV's calibrateCamera on the same corners.
+find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
+target_sources(saflip_bench PRIVATE calib_bench.cpp)
+target_link_libraries(saflip_bench PRIVATE saflip_calib_intrinsics opencv_calib3d)
+set_source_files_properties(calib_bench.cpp PROPERTIES COMPILE_DEFINITIONS SAFLIP_SHARED_DATA="${SAFLIP_SHARED_DATA}")

@@ -14,6 +14,7 @@ add_subdirectory(report)
 add_subdirectory(render)
 add_subdirectory(reconstruct)
 add_subdirectory(run)
+add_subdirectory(calib_data)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
 # tool/main.cpp; add its source and libraries below.
@@ -42,3 +43,6 @@ target_link_libraries(saflip_cli PRIVATE saflip_sim_run)
 # saflip sim reconstruct: COLMAP on the rendered captures, scored against the true surface.
 target_sources(saflip_cli PRIVATE tool/cmd_sim_reconstruct.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_sim_reconstruct)
+# saflip sim calib-data: camera-LiDAR calibration pairs with known truth (saflip-calib lidar-camera).
+target_sources(saflip_cli PRIVATE tool/cmd_sim_calib_data.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_sim_calib_data)
