@@ -10,6 +10,7 @@ vehicle:
   start: [-30, -25, 12, 90]
   gust_std_mps: 0.3
 planner: {gamma_h: 0.2, gamma_v: 0.2}
+safety: {step_max_m: 30}
 filter: {margin_deg: 0}
 geofence: {polygon: [[-80, -60], [80, -60], [80, -1], [-80, -1]], z_min_m: 2, z_max_m: 45}
 waypoints:
