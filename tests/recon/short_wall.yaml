@@ -4,13 +4,13 @@ version: 1
 name: recon_short_wall
 world:
   kind: plane_wall
-  plane_wall: {width_m: 160, height_m: 40, ground_depth_m: 80, resolution_m: 10}
+  plane_wall: {width_m: 320, height_m: 40, ground_depth_m: 80, resolution_m: 10}
 lidar: {model: vlp16, mount_rpy_deg: [0, 10, 0]}
 vehicle:
   start: [-30, -25, 12, 90]
   gust_std_mps: 0.3
 filter: {margin_deg: 0}
-geofence: {polygon: [[-80, -60], [80, -60], [80, -1], [-80, -1]], z_min_m: 2, z_max_m: 45}
+geofence: {polygon: [[-150, -60], [150, -60], [150, -1], [-150, -1]], z_min_m: 2, z_max_m: 45}
 waypoints:
   - [-30, 0, 12]
   - [30, 0, 12]
