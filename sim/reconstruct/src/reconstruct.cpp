@@ -1,6 +1,7 @@
 #include "saflip/sim/reconstruct/reconstruct.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -102,6 +103,32 @@ bool camera_of(const std::string& cameras_txt, std::string& model, std::string& 
   }
   error = cameras_txt + ": expected one camera line (CAMERA_ID MODEL WIDTH HEIGHT PARAMS...)";
   return false;
+}
+
+bool log_says(const std::string& path, const std::string& text) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find(text) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Sum of the triangulator's "=> Triangulated N points" lines.
+std::size_t triangulated_in_log(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::size_t total = 0;
+  const std::string key = "Triangulated ";
+  while (std::getline(in, line)) {
+    const std::size_t at = line.find(key);
+    if (at != std::string::npos && line.find(" points", at) != std::string::npos) {
+      total += std::strtoul(line.c_str() + at + key.size(), nullptr, 10);
+    }
+  }
+  return total;
 }
 
 std::string threads(const ReconstructOptions& o) {
@@ -216,6 +243,7 @@ ReconstructStatus reconstruct(const std::string& mission_dir, const ReconstructO
   }
   const bool exhaustive = o.matcher == MatcherKind::kExhaustive ||
                           (o.matcher == MatcherKind::kAuto && truth.images.size() <= o.exhaustive_up_to);
+  bool posed_empty = false;  // the triangulation found no point at all
   struct Stage {
     std::string name;
     std::function<bool()> run;
@@ -262,13 +290,25 @@ ReconstructStatus reconstruct(const std::string& mission_dir, const ReconstructO
        [&] {
          std::error_code ec;
          fs::remove_all(p.recon + "/posed_sparse", ec);
-         return write_posed_input(p, truth, error) && mkdirs(p.recon + "/posed_sparse", error) &&
-                colmap(p, o, "posed",
-                       {"point_triangulator", "--database_path", p.db, "--image_path", p.images, "--input_path",
-                        p.recon + "/posed_input", "--output_path", p.recon + "/posed_sparse",
-                        "--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_principal_point", "0",
-                        "--Mapper.ba_refine_extra_params", "0"},
-                       error);
+         if (!write_posed_input(p, truth, error) || !mkdirs(p.recon + "/posed_sparse", error)) {
+           return false;
+         }
+         if (colmap(p, o, "posed",
+                    {"point_triangulator", "--database_path", p.db, "--image_path", p.images, "--input_path",
+                     p.recon + "/posed_input", "--output_path", p.recon + "/posed_sparse",
+                     "--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_principal_point", "0",
+                     "--Mapper.ba_refine_extra_params", "0"},
+                    error)) {
+           return true;
+         }
+         // COLMAP 3.8 aborts in its bundle adjustment when no image pair gave a single point: for a
+         // mission whose images do not overlap that is the answer (an empty cloud), not a failure.
+         if (triangulated_in_log(p.logs + "/posed.log") == 0 &&
+             log_says(p.logs + "/posed.log", "bundle_adjuster.Solve")) {
+           posed_empty = true;
+           return true;
+         }
+         return false;
        }},
   };
   nlohmann::json stage_times = nlohmann::json::object();
@@ -303,7 +343,8 @@ ReconstructStatus reconstruct(const std::string& mission_dir, const ReconstructO
   }
   ColmapModel posed;
   ColmapModel blind;
-  if (!best_model(p, o, "posed", p.recon + "/posed_sparse", posed, error) ||
+  posed_empty = posed_empty || !fs::exists(p.recon + "/posed_sparse/images.bin");
+  if ((!posed_empty && !best_model(p, o, "posed", p.recon + "/posed_sparse", posed, error)) ||
       !best_model(p, o, "blind", p.recon + "/blind_sparse", blind, error)) {
     return ReconstructStatus::kFailed;
   }
@@ -387,6 +428,7 @@ ReconstructStatus reconstruct(const std::string& mission_dir, const ReconstructO
   j["roi_coverage_0p5m"] = summary.roi_coverage_0p5m;
   j["roi_samples"] = roi.size();
   j["posed_pose_change_max_m"] = posed_pose_change_m;
+  j["posed_empty"] = posed_empty;
   j["blind"] = {{"points", blind_points.size()},
                 {"aligned", aligned},
                 {"scale", aligned ? align.scale : 0.0},
