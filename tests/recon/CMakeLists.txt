@@ -2,6 +2,9 @@
 # reconstructed by COLMAP, its figures checked and its cloud-to-mesh distances cross-checked with
 # CloudCompare; the same mission with overlaps of 0.2 must reconstruct worse. About 3-4 minutes on
 # two cores; skipped (with a message) where colmap or CloudCompare is not installed.
+if(NOT TARGET saflip_cli)  # flight-only cross builds have no simulator
+  return()
+endif()
 find_program(SAFLIP_COLMAP colmap)
 find_program(SAFLIP_CLOUDCOMPARE CloudCompare)
 find_package(Python3 COMPONENTS Interpreter)
