@@ -237,6 +237,14 @@ AllocStats AllocGuard::stop() {
   if (s.minor_faults == 0 && s.major_faults == 0) {
     return ::testing::AssertionSuccess();
   }
+  // Under a user-mode emulator (qemu-aarch64, the aarch64 cross build's tests) getrusage reports
+  // the emulator process's faults, which include its own translation of new code blocks: only
+  // the allocation count says something there. The aarch64 test preset sets this; the native
+  // and NUC runs count faults.
+  const char* emulated = std::getenv("SAFLIP_TEST_FAULTS_UNRELIABLE");
+  if (emulated != nullptr && emulated[0] == '1') {
+    return ::testing::AssertionSuccess() << "(page faults not counted under an emulator)";
+  }
   return ::testing::AssertionFailure() << s.minor_faults << " minor and " << s.major_faults
                                        << " major page fault(s) in a guarded scope";
 }
