@@ -278,13 +278,19 @@ ReconstructStatus reconstruct(const std::string& mission_dir, const ReconstructO
        [&] {
          std::error_code ec;
          fs::remove_all(p.recon + "/blind_sparse", ec);
-         return mkdirs(p.recon + "/blind_sparse", error) &&
-                colmap(
-                    p, o, "blind",
+         if (!mkdirs(p.recon + "/blind_sparse", error)) {
+           return false;
+         }
+         if (colmap(p, o, "blind",
                     {"mapper", "--database_path", p.db, "--image_path", p.images, "--output_path",
                      p.recon + "/blind_sparse", "--Mapper.num_threads", threads(o), "--Mapper.ba_refine_focal_length",
                      "0", "--Mapper.ba_refine_principal_point", "0", "--Mapper.ba_refine_extra_params", "0"},
-                    error);
+                    error)) {
+           return true;
+         }
+         // No two images overlap enough to start a model: nothing registers, which is the answer
+         // for a mission without overlap (COLMAP's mapper exits 1 then), not a failure.
+         return log_says(p.logs + "/blind.log", "No good initial image pair found");
        }},
       {"posed",
        [&] {
