@@ -60,6 +60,24 @@ TEST(LatencyHistogram, GivenLongDurations_ThenRelativeErrorBelowOneBinAndOverflo
   EXPECT_EQ(h->quantile_ns(0.5), 1'999);  // the upper edge of bin [1, 2) us
 }
 
+TEST(LatencyHistogram, GivenTwoHalves_WhenMerged_ThenSameAsOneHistogramOfAll) {
+  auto all = std::make_unique<LatencyHistogram>();
+  auto a = std::make_unique<LatencyHistogram>();
+  auto b = std::make_unique<LatencyHistogram>();
+  for (int i = 0; i < 200; ++i) {
+    const std::int64_t ns = (i * 7919 % 3000) * 1000 + (i % 2 == 0 ? 0 : 2'000'000'000);  // some overflow
+    all->record(ns);
+    (i < 120 ? *a : *b).record(ns);
+  }
+  a->merge(*b);
+  EXPECT_EQ(a->count(), all->count());
+  EXPECT_EQ(a->overflow(), all->overflow());
+  EXPECT_EQ(a->max_ns(), all->max_ns());
+  for (const double q : {0.1, 0.5, 0.9, 0.99, 1.0}) {
+    EXPECT_EQ(a->quantile_ns(q), all->quantile_ns(q)) << q;
+  }
+}
+
 TEST(LatencyHistogram, GivenEmpty_ThenZeros) {
   const auto h = std::make_unique<LatencyHistogram>();
   const auto s = h->summary();

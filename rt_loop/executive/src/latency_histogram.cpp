@@ -56,6 +56,15 @@ void LatencyHistogram::reset() {
   max_ns_ = 0;
 }
 
+void LatencyHistogram::merge(const LatencyHistogram& other) {
+  for (std::size_t b = 0; b < kBins; ++b) {
+    bins_[b] += other.bins_[b];
+  }
+  overflow_ += other.overflow_;
+  count_ += other.count_;
+  max_ns_ = std::max(max_ns_, other.max_ns_);
+}
+
 namespace {
 
 // Smallest rank (1-based) whose sample is the q-quantile: ceil(q * n), at least 1.

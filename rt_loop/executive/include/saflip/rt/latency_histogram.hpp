@@ -38,6 +38,8 @@ class LatencyHistogram {
   /// Adds one duration; negative values count as 0. O(1), no allocation.
   void record(std::int64_t duration_ns);
   void reset();
+  /// Adds every sample of `other` (a benchmark's runs in blocks, summed). O(bins), no allocation.
+  void merge(const LatencyHistogram& other);
 
   [[nodiscard]] std::uint64_t count() const { return count_; }
   [[nodiscard]] std::int64_t max_ns() const { return max_ns_; }
