@@ -14,6 +14,7 @@ add_subdirectory(report)
 add_subdirectory(render)
 add_subdirectory(reconstruct)
 add_subdirectory(run)
+add_subdirectory(serve)
 add_subdirectory(calib_data)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
@@ -40,6 +41,9 @@ target_link_libraries(saflip_cli PRIVATE saflip_core saflip_config saflip_sim_io
 # saflip sim run: the main job - fly, score and report a simulated mission.
 target_sources(saflip_cli PRIVATE tool/cmd_sim.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_sim_run)
+# saflip sim serve: the simulated devices on real sockets for saflip-fw (HIL, issue 11).
+target_sources(saflip_cli PRIVATE tool/cmd_sim_serve.cpp)
+target_link_libraries(saflip_cli PRIVATE saflip_sim_serve saflip_fw_config)
 # saflip sim reconstruct: COLMAP on the rendered captures, scored against the true surface.
 target_sources(saflip_cli PRIVATE tool/cmd_sim_reconstruct.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_sim_reconstruct)

@@ -6,6 +6,6 @@ set(SAFLIP_SKIP_SUBDIRECTORIES support)
 # A flight-only build (SAFLIP_FLIGHT_ONLY, the cross builds) leaves out the suites of the host
 # tools and the host-side checks.
 if(SAFLIP_FLIGHT_ONLY)
-  list(APPEND SAFLIP_SKIP_SUBDIRECTORIES sim sim_run fuzz hil lint calib render recon mutation)
+  list(APPEND SAFLIP_SKIP_SUBDIRECTORIES sim sim_run sim_serve fuzz hil lint calib render recon mutation)
 endif()
 saflip_add_subdirectories()

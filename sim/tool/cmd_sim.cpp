@@ -9,6 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "run_summary.hpp"
 #include "saflip/sim/run/sim_runner.hpp"
 
 namespace saflip::tool {
@@ -20,40 +21,6 @@ struct SimRunOptions {
   bool quiet = false;
   bool images = false;
 };
-
-std::string fmt(double v, int decimals = 3) {
-  if (!std::isfinite(v)) {
-    return "-";
-  }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-void print_summary(const sim::SimMission& m, const sim::RunResult& r) {
-  const sim::MissionMetrics& x = r.metrics;
-  std::printf("\nsaflip sim run: %s (%s)\n", m.name.c_str(), m.source.c_str());
-  std::printf("  %-34s %s\n", "final state", x.final_state.c_str());
-  std::printf("  %-34s %d / %d\n", "landmarks reached in order", x.landmarks_reached, x.landmarks_total);
-  std::printf("  %-34s %s\n", "returned home", x.returned_home ? "yes" : "no");
-  std::printf("  %-34s %zu\n", "captures", x.captures);
-  std::printf("  %-34s mean %s  p95 %s  max %s\n", "viewing distance error (m)",
-              fmt(x.viewing_distance_error_m.mean).c_str(), fmt(x.viewing_distance_error_m.p95).c_str(),
-              fmt(x.viewing_distance_error_m.max).c_str());
-  std::printf("  %-34s median %s  p5 %s\n", "forward overlap", fmt(x.forward_overlap.median).c_str(),
-              fmt(x.forward_overlap.p5).c_str());
-  std::printf("  %-34s median %s  p5 %s\n", "side overlap", fmt(x.side_overlap.median).c_str(),
-              fmt(x.side_overlap.p5).c_str());
-  std::printf("  %-34s %s\n", "coverage of the region of interest", fmt(x.coverage).c_str());
-  std::printf("  %-34s %s\n", "min clearance (m)", fmt(x.min_clearance_m).c_str());
-  std::printf("  %-34s %s s, %s m\n", "duration, path length", fmt(x.duration_s, 1).c_str(),
-              fmt(x.path_length_m, 1).c_str());
-  std::printf("  %-34s median %s  p99 %s\n", "planner cycle (us)", fmt(x.planner_cycle_us.median, 1).c_str(),
-              fmt(x.planner_cycle_us.p99, 1).c_str());
-  std::printf("  %-34s %sx real time (%s s wall)\n", "simulation speed", fmt(x.sim_speedup, 1).c_str(),
-              fmt(r.wall_s, 2).c_str());
-  std::printf("  %-34s %s/{metrics.json, report.html, flight.mcap}\n", "files", r.out_dir.c_str());
-}
 
 int run(const SimRunOptions& opt) {
   sim::SimMission mission;
@@ -88,12 +55,50 @@ int run(const SimRunOptions& opt) {
     std::fprintf(stderr, "\n");
   }
   if (!opt.quiet) {
-    print_summary(mission, result);
+    print_run_summary("saflip sim run", mission, result);
   }
   return 0;
 }
 
 }  // namespace
+
+namespace {
+
+std::string fmt(double v, int decimals = 3) {
+  if (!std::isfinite(v)) {
+    return "-";
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+void print_run_summary(const char* command, const sim::SimMission& m, const sim::RunResult& r) {
+  const sim::MissionMetrics& x = r.metrics;
+  std::printf("\n%s: %s (%s)\n", command, m.name.c_str(), m.source.c_str());
+  std::printf("  %-34s %s\n", "final state", x.final_state.c_str());
+  std::printf("  %-34s %d / %d\n", "landmarks reached in order", x.landmarks_reached, x.landmarks_total);
+  std::printf("  %-34s %s\n", "returned home", x.returned_home ? "yes" : "no");
+  std::printf("  %-34s %zu\n", "captures", x.captures);
+  std::printf("  %-34s mean %s  p95 %s  max %s\n", "viewing distance error (m)",
+              fmt(x.viewing_distance_error_m.mean).c_str(), fmt(x.viewing_distance_error_m.p95).c_str(),
+              fmt(x.viewing_distance_error_m.max).c_str());
+  std::printf("  %-34s median %s  p5 %s\n", "forward overlap", fmt(x.forward_overlap.median).c_str(),
+              fmt(x.forward_overlap.p5).c_str());
+  std::printf("  %-34s median %s  p5 %s\n", "side overlap", fmt(x.side_overlap.median).c_str(),
+              fmt(x.side_overlap.p5).c_str());
+  std::printf("  %-34s %s\n", "coverage of the region of interest", fmt(x.coverage).c_str());
+  std::printf("  %-34s %s\n", "min clearance (m)", fmt(x.min_clearance_m).c_str());
+  std::printf("  %-34s %s s, %s m\n", "duration, path length", fmt(x.duration_s, 1).c_str(),
+              fmt(x.path_length_m, 1).c_str());
+  std::printf("  %-34s median %s  p99 %s\n", "planner cycle (us)", fmt(x.planner_cycle_us.median, 1).c_str(),
+              fmt(x.planner_cycle_us.p99, 1).c_str());
+  std::printf("  %-34s %sx real time (%s s wall)\n", "simulation speed", fmt(x.sim_speedup, 1).c_str(),
+              fmt(r.wall_s, 2).c_str());
+  std::printf("  %-34s %s/{metrics.json, report.html, flight.mcap}\n", "files", r.out_dir.c_str());
+}
 
 void add_sim_command(CLI::App& app, int& exit_code) {
   auto* sim_cmd = app.add_subcommand("sim", "Simulated missions");
@@ -109,6 +114,7 @@ void add_sim_command(CLI::App& app, int& exit_code) {
       "Render the camera's image at every capture (images/, colmap/, truth/) for `saflip sim reconstruct`");
   run_cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
   add_sim_reconstruct_command(*sim_cmd, exit_code);
+  add_sim_serve_command(*sim_cmd, exit_code);
 }
 
 }  // namespace saflip::tool

@@ -14,6 +14,8 @@ void add_version_command(CLI::App& app, int& exit_code);
 void add_sim_command(CLI::App& app, int& exit_code);
 /// `saflip sim reconstruct`, registered on the `sim` sub-command.
 void add_sim_reconstruct_command(CLI::App& sim_cmd, int& exit_code);
+/// `saflip sim serve`, on the `sim` sub-command: the simulator on real sockets for saflip-fw.
+void add_sim_serve_command(CLI::App& sim_cmd, int& exit_code);
 /// `saflip sim calib-data`, on the `sim` sub-command.
 void add_sim_calib_data_command(CLI::App& sim, int& exit_code);
 void add_plan_command(CLI::App& app, int& exit_code);

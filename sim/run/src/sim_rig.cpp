@@ -44,19 +44,7 @@ bool InProcessAutopilot::send(const hal::Reference& ref) {
   return true;
 }
 
-bool build_rig(const SimMission& m, SimRig& rig, std::string& error) {
-  TriangleMesh mesh;
-  if (!build_mesh(m, mesh, error)) {
-    return false;
-  }
-  rig.world = World::create(std::move(mesh), error);
-  if (!rig.world) {
-    error = m.source + ": world: " + error;
-    return false;
-  }
-
-  rig.lidar_link = std::make_unique<MemoryDatagramLink>(512, drivers::velodyne::kPacketBytes, 32);
-  rig.can_bus = std::make_unique<MemoryCanBus>(1024);
+SimLidarConfig lidar_config(const SimMission& m) {
   SimLidarConfig lidar_cfg;
   lidar_cfg.encoder.model = m.lidar.model;
   lidar_cfg.encoder.rpm = m.lidar.rpm;
@@ -65,6 +53,30 @@ bool build_rig(const SimMission& m, SimRig& rig, std::string& error) {
   lidar_cfg.range_noise_m = m.lidar.range_noise_m;
   lidar_cfg.max_range_m = m.lidar.max_range_m;
   lidar_cfg.seed = m.sim.seed * 7 + 1;
+  return lidar_cfg;
+}
+
+std::unique_ptr<World> build_world(const SimMission& m, std::string& error) {
+  TriangleMesh mesh;
+  if (!build_mesh(m, mesh, error)) {
+    return nullptr;
+  }
+  std::unique_ptr<World> world = World::create(std::move(mesh), error);
+  if (!world) {
+    error = m.source + ": world: " + error;
+  }
+  return world;
+}
+
+bool build_rig(const SimMission& m, SimRig& rig, std::string& error) {
+  rig.world = build_world(m, error);
+  if (!rig.world) {
+    return false;
+  }
+
+  rig.lidar_link = std::make_unique<MemoryDatagramLink>(512, drivers::velodyne::kPacketBytes, 32);
+  rig.can_bus = std::make_unique<MemoryCanBus>(1024);
+  const SimLidarConfig lidar_cfg = lidar_config(m);
   rig.vehicle = std::make_unique<Multirotor>(m.vehicle, m.start, kSimT0Ns);
   rig.lidar = std::make_unique<SimVelodyne>(*rig.world, lidar_cfg, *rig.lidar_link, kSimT0Ns);
   rig.imu = std::make_unique<SimImu>(SimImuConfig{kImuNode, m.sim.imu_rate_hz}, rig.can_bus->a(), kSimT0Ns);

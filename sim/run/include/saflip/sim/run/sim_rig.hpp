@@ -73,6 +73,12 @@ struct SimRig {
   std::unique_ptr<rt::CycleTask> task;  // what the executive runs each period
 };
 
+/// The simulated LiDAR of mission `m` (model, rate, mount, noise, seed).
+SimLidarConfig lidar_config(const SimMission& m);
+
+/// Builds the mission's world (generated or loaded). Null with `error` naming the mission file.
+std::unique_ptr<World> build_world(const SimMission& m, std::string& error);
+
 /// Builds the world, devices and flight software for `m`. False with `error` naming the mission
 /// file when the world cannot be built or the flight software refuses the configuration.
 bool build_rig(const SimMission& m, SimRig& rig, std::string& error);

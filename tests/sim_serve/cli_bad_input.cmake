@@ -1,0 +1,23 @@
+# `saflip sim serve` on bad input: exit code 2 and a message naming the file, key or flag, before
+# any device is used.
+file(MAKE_DIRECTORY ${WORK})
+file(WRITE ${WORK}/bad.yaml "version: 1\nname: bad\nworld: {kind: volcano}\nvehicle: {start: [0, 0, 10, 0]}\nwaypoints: [[0, 10, 10]]\n")
+function(expect_bad needle)
+  execute_process(COMMAND ${SAFLIP} sim serve ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "sim serve ${ARGN}: expected exit code 2, got ${rc}: ${err}")
+  endif()
+  if(NOT err MATCHES "${needle}")
+    message(FATAL_ERROR "sim serve ${ARGN}: the message does not name '${needle}': ${err}")
+  endif()
+endfunction()
+expect_bad("world.kind" ${WORK}/bad.yaml --write-fw-config ${WORK}/fw.yaml --out ${WORK}/out)
+expect_bad("missing.yaml" ${WORK}/missing.yaml --write-fw-config ${WORK}/fw.yaml)
+expect_bad("--write-fw-config" ${MISSION})
+expect_bad("--autopilot" ${MISSION} --write-fw-config ${WORK}/fw.yaml --autopilot inav)
+expect_bad("--rate" ${MISSION} --write-fw-config ${WORK}/fw.yaml --rate 0)
+expect_bad("--lidar-port" ${MISSION} --write-fw-config ${WORK}/fw.yaml --lidar-port 70000)
+expect_bad("--write-fw-config" ${MISSION} --write-fw-config ${WORK}/no/such/dir/fw.yaml)
+expect_bad("--fw-address" ${MISSION} --write-fw-config ${WORK}/fw.yaml --fw-address 300.1.1.1 --out ${WORK}/out)
+# A CAN interface that is not there (this host may have no CAN at all): named, exit 2.
+expect_bad("--can nosuchcan0" ${MISSION} --write-fw-config ${WORK}/fw.yaml --can nosuchcan0 --out ${WORK}/out)
