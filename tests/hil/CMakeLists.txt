@@ -10,7 +10,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-set(SAFLIP_HIL_TARGETS saflip_cli hil_imu_probe hil_socketcan_probe)
+set(SAFLIP_HIL_TARGETS saflip_cli saflip_fw hil_imu_probe hil_socketcan_probe)
 
 if(SAFLIP_HIL_NESTED OR NOT SAFLIP_SANITIZE)
   saflip_add_executable(NAME hil_imu_probe SOURCES imu_probe.cpp
@@ -37,20 +37,22 @@ if(SAFLIP_SANITIZE)
   set(SAFLIP_HIL_SAFLIP ${hil_bin}/bin/saflip)
   set(SAFLIP_HIL_IMU_PROBE ${hil_bin}/tests/hil/hil_imu_probe)
   set(SAFLIP_HIL_SOCKETCAN_PROBE ${hil_bin}/tests/hil/hil_socketcan_probe)
+  set(SAFLIP_HIL_FW ${hil_bin}/rt_loop/fw/saflip-fw)
 else()
   set(SAFLIP_HIL_SAFLIP $<TARGET_FILE:saflip_cli>)
   set(SAFLIP_HIL_IMU_PROBE $<TARGET_FILE:hil_imu_probe>)
   set(SAFLIP_HIL_SOCKETCAN_PROBE $<TARGET_FILE:hil_socketcan_probe>)
+  set(SAFLIP_HIL_FW $<TARGET_FILE:saflip_fw>)
 endif()
 
 set(SAFLIP_HIL_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh)
 # saflip_add_hil_test(NAME <test> SCENARIO <script> [ARGS ...] [MODULES ko ...] [TIMEOUT s]
-#                     [EXPECT_EXIT code] [SERIAL])
+#                     [EXPECT_EXIT code] [SERIAL] [LABELS extra ...])
 # SERIAL: the scenario measures rates or latencies, so ctest runs it with nothing else beside it.
 # Runs the scenario through hil_run.sh; EXPECT_EXIT turns a test of the runner itself around: it
 # passes only when the runner exits with exactly that code.
 function(saflip_add_hil_test)
-  cmake_parse_arguments(ARG "SERIAL" "NAME;SCENARIO;TIMEOUT;EXPECT_EXIT" "ARGS;MODULES" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "NAME;SCENARIO;TIMEOUT;EXPECT_EXIT" "ARGS;MODULES;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 50)
   endif()
@@ -65,7 +67,8 @@ function(saflip_add_hil_test)
   endif()
   add_test(NAME ${ARG_NAME} COMMAND ${cmd})
   math(EXPR ctest_timeout "${ARG_TIMEOUT} + 15")
-  set_tests_properties(${ARG_NAME} PROPERTIES LABELS hil TIMEOUT ${ctest_timeout})
+  set(labels hil ${ARG_LABELS})
+  set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${labels}" TIMEOUT ${ctest_timeout})
   if(ARG_SERIAL)
     set_tests_properties(${ARG_NAME} PROPERTIES RUN_SERIAL TRUE)
   endif()
@@ -86,3 +89,11 @@ saflip_add_hil_test(NAME hil_can_utils_interop SCENARIO ${s}/can_utils_interop.s
 # The SocketCAN driver itself: FD, timestamps, filters, kernel drops, error frames, ENOBUFS, reopen.
 saflip_add_hil_test(NAME hil_socketcan_driver SCENARIO ${s}/socketcan_driver.sh ARGS ${SAFLIP_HIL_SOCKETCAN_PROBE}
   MODULES net/sched/sch_plug.ko SERIAL)
+# Whole missions (issue 11): the real saflip-fw against `saflip sim serve` (simulated VLP-16 over
+# UDP, the DroneCAN IMU on the vcan, PX4 at the MAVLink link, the camera), scored from ground truth
+# with sim run's bars. Real time (saflip-fw paces itself on CLOCK_MONOTONIC): a trimmed plane_wall,
+# about 45 s of flight; label hil_mission as well, so CI can choose to leave it out.
+saflip_add_hil_test(NAME hil_mission_plane_wall_px4 SCENARIO ${s}/fw_mission.sh
+  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_FW} ${CMAKE_CURRENT_SOURCE_DIR}/missions/plane_wall_short.yaml px4
+       ${CMAKE_CURRENT_SOURCE_DIR}/mission_check.py
+  TIMEOUT 110 SERIAL LABELS hil_mission)
