@@ -14,6 +14,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cmd_can.hpp"
 #include "commands.hpp"
@@ -28,6 +29,8 @@ namespace fs = std::filesystem;
 
 struct ServeCliOptions {
   sim::ServeOptions serve;
+  std::vector<double> imu_stop;
+  std::vector<double> offboard_pause;
   std::string autopilot = "px4";
   std::string fw_config;
   bool quiet = false;
@@ -57,6 +60,12 @@ nlohmann::json link_json(const sim::ServeResult& r) {
             {"poses_sent", c.poses_sent}}},
           {"lidar", {{"packets", r.lidar_packets}, {"send_failures", r.lidar_send_failures}}},
           {"imu", {{"samples", r.imu_samples}, {"send_failures", r.imu_send_failures}}},
+          {"faults",
+           {{"lidar_dropped", r.lidar_dropped},
+            {"lidar_duplicated", r.lidar_duplicated},
+            {"lidar_reordered", r.lidar_reordered},
+            {"imu_frames_withheld", r.imu_frames_withheld}}},
+          {"handover_s", r.handover_s},
           {"max_lag_s", r.max_lag_s},
           {"late_steps", r.late_steps},
           {"done_seen", r.done_seen},
@@ -75,6 +84,15 @@ int run_serve(ServeCliOptions& opt) {
   } else {
     std::cerr << cmd << ": --autopilot " << opt.autopilot << ": expected px4 or ardupilot\n";
     return kExitBadInput;
+  }
+  sim::ServeFaults& faults = opt.serve.faults;
+  if (!opt.imu_stop.empty()) {
+    faults.imu_stop_at_s = opt.imu_stop[0];
+    faults.imu_stop_for_s = opt.imu_stop[1];
+  }
+  if (!opt.offboard_pause.empty()) {
+    faults.offboard_pause_at_s = opt.offboard_pause[0];
+    faults.offboard_pause_for_s = opt.offboard_pause[1];
   }
   in_addr probe{};
   if (inet_pton(AF_INET, opt.serve.fw_address.c_str(), &probe) != 1) {
@@ -177,6 +195,26 @@ void add_sim_serve_command(CLI::App& sim_cmd, int& exit_code) {
   cmd->add_option("--fw-log-dir", s.fw_log_dir,
                   "saflip-fw's log_dir, to copy its flight log and captures.csv (default <out>/<mission>/fw_log, "
                   "as the written configuration says)");
+  // Faults (issue 11.2); times in seconds after the firmware got control (OFFBOARD / GUIDED).
+  sim::ServeFaults& f = s.faults;
+  cmd->add_option("--lidar-drop", f.lidar_drop, "Fault: probability each LiDAR packet is lost")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--lidar-duplicate", f.lidar_duplicate, "Fault: probability a LiDAR packet is sent twice")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--lidar-reorder", f.lidar_reorder, "Fault: probability a LiDAR packet comes after the next")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--imu-stop", opt->imu_stop, "Fault: AT,FOR - the IMU node goes silent AT s for FOR s")
+      ->expected(2)
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--heartbeat-stop", f.heartbeat_stop_at_s, "Fault: the autopilot's heartbeat stops AT s, for good")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--offboard-pause", opt->offboard_pause,
+                  "Fault: AT,FOR - the operator switches out of OFFBOARD / GUIDED AT s and back after FOR s")
+      ->expected(2)
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--fault-seed", f.seed, "Seed of the LiDAR fault draws (reproducible runs)");
   cmd->add_flag("--quiet", opt->quiet, "No progress lines and no summary table");
   cmd->callback([opt, &exit_code] { exit_code = run_serve(*opt); });
 }

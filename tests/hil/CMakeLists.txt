@@ -90,10 +90,24 @@ saflip_add_hil_test(NAME hil_can_utils_interop SCENARIO ${s}/can_utils_interop.s
 saflip_add_hil_test(NAME hil_socketcan_driver SCENARIO ${s}/socketcan_driver.sh ARGS ${SAFLIP_HIL_SOCKETCAN_PROBE}
   MODULES net/sched/sch_plug.ko SERIAL)
 # Whole missions (issue 11): the real saflip-fw against `saflip sim serve` (simulated VLP-16 over
-# UDP, the DroneCAN IMU on the vcan, PX4 at the MAVLink link, the camera), scored from ground truth
-# with sim run's bars. Real time (saflip-fw paces itself on CLOCK_MONOTONIC): a trimmed plane_wall,
-# about 45 s of flight; label hil_mission as well, so CI can choose to leave it out.
-saflip_add_hil_test(NAME hil_mission_plane_wall_px4 SCENARIO ${s}/fw_mission.sh
-  ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_FW} ${CMAKE_CURRENT_SOURCE_DIR}/missions/plane_wall_short.yaml px4
-       ${CMAKE_CURRENT_SOURCE_DIR}/mission_check.py
-  TIMEOUT 110 SERIAL LABELS hil_mission)
+# UDP, the DroneCAN IMU on the vcan, PX4 or ArduPilot at the MAVLink link, the camera), scored from
+# ground truth. Real time (saflip-fw paces itself on CLOCK_MONOTONIC): a trimmed plane_wall, about
+# 45 s of flight, 60-75 s per test; labels hil and hil_mission, so CI can choose.
+# saflip_add_hil_mission(NAME <test> AUTOPILOT px4|ardupilot CASE <case> [SERVE_ARGS ...])
+function(saflip_add_hil_mission)
+  cmake_parse_arguments(ARG "" "NAME;AUTOPILOT;CASE" "SERVE_ARGS" ${ARGN})
+  saflip_add_hil_test(NAME ${ARG_NAME} SCENARIO ${s}/fw_mission.sh
+    ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_FW} ${CMAKE_CURRENT_SOURCE_DIR}/missions/plane_wall_short.yaml
+         ${ARG_AUTOPILOT} ${CMAKE_CURRENT_SOURCE_DIR}/mission_check.py ${ARG_CASE} ${ARG_SERVE_ARGS}
+    TIMEOUT 120 SERIAL LABELS hil_mission)
+endfunction()
+saflip_add_hil_mission(NAME hil_mission_plane_wall_px4 AUTOPILOT px4 CASE full)
+saflip_add_hil_mission(NAME hil_mission_plane_wall_ardupilot AUTOPILOT ardupilot CASE full)
+# Faults, each its own flight (times in seconds after the firmware got control; the first
+# sweep runs from about 5 s to 20 s).
+saflip_add_hil_mission(NAME hil_fault_lidar_drops AUTOPILOT px4 CASE lidar_faults
+  SERVE_ARGS --lidar-drop 0.05 --lidar-duplicate 0.005 --lidar-reorder 0.005)
+saflip_add_hil_mission(NAME hil_fault_imu_stop AUTOPILOT px4 CASE imu_stop SERVE_ARGS --imu-stop 10,2)
+saflip_add_hil_mission(NAME hil_fault_offboard_pause AUTOPILOT px4 CASE offboard_pause SERVE_ARGS --offboard-pause 12,10)
+saflip_add_hil_mission(NAME hil_fault_link_lost AUTOPILOT px4 CASE link_lost SERVE_ARGS --heartbeat-stop 12 --timeout 30)
+saflip_add_hil_mission(NAME hil_fault_flood AUTOPILOT px4 CASE flood)

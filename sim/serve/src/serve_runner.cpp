@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <random>
 #include <sstream>
 
 #include "saflip/rt/log/flight_log.hpp"
@@ -92,6 +93,29 @@ class UdpPort {
 
  private:
   int fd_ = -1;
+};
+
+// The IMU node's bus, which can be cut (the node stops: no RawIMU, no NodeStatus).
+class SwitchableBus final : public hal::CanBus {
+ public:
+  explicit SwitchableBus(hal::CanBus& bus) : bus_(bus) {}
+  int send(const hal::CanFrame& frame) override {
+    if (off_) {
+      ++withheld_;
+      return 1;  // as sent: the node does not know its transceiver is cut
+    }
+    return bus_.send(frame);
+  }
+  int receive(std::span<hal::CanFrame> out) override { return bus_.receive(out); }
+  [[nodiscard]] bool fd_enabled() const override { return bus_.fd_enabled(); }
+  [[nodiscard]] hal::CanBusHealth health() const override { return bus_.health(); }
+  void set_off(bool off) { off_ = off; }
+  [[nodiscard]] std::uint64_t withheld() const { return withheld_; }
+
+ private:
+  hal::CanBus& bus_;
+  bool off_ = false;
+  std::uint64_t withheld_ = 0;
 };
 
 bool address(const std::string& ip, std::uint16_t port, sockaddr_in& out) {
@@ -253,12 +277,24 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
   }
 
   const std::int64_t t0 = kSimT0Ns;
+  // Simulated seconds since the start, leading the operator's lines (tests time the reactions).
+  const auto stamp = [t0](std::int64_t t_ns) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f s ", static_cast<double>(t_ns - t0) * 1e-9);
+    return std::string(buf);
+  };
   Multirotor vehicle(m.vehicle, m.start, t0);
   MemoryDatagramLink lidar_link(512, drivers::velodyne::kPacketBytes, 32);
   SimLidarConfig lidar_cfg = lidar_config(m);
   lidar_cfg.cast_threads = 1;  // a 20 ms burst is a dozen packets: threads would only compete with the firmware
   SimVelodyne lidar(*world, lidar_cfg, lidar_link, t0);
-  SimImu imu(SimImuConfig{o.imu_node_id, m.sim.imu_rate_hz}, can, t0);
+  SwitchableBus imu_bus(can);
+  SimImu imu(SimImuConfig{o.imu_node_id, m.sim.imu_rate_hz}, imu_bus, t0);
+  const ServeFaults& fault = o.faults;
+  std::mt19937_64 rng(fault.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const auto chance = [&](double p) { return p > 0.0 && uniform(rng) < p; };
+  std::vector<std::uint8_t> held_packet;  // reorder: sent after the next one
 
   // Records, as sim run keeps them.
   const CameraModel camera{m.mission.params.view.hfov_rad, m.mission.params.view.vfov_rad,
@@ -286,7 +322,7 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
   SimAutopilotEvents ev;
   ev.send = [&](std::span<const std::uint8_t> bytes) { (void)mavlink_port.send_to(fw_mavlink, bytes); };
   ev.text = [&](std::int64_t t_ns, std::uint8_t severity, const std::string& text) {
-    say("fw: " + text);
+    say(stamp(t_ns) + "fw: " + text);
     const double t_s = static_cast<double>(t_ns - t0) * 1e-9;
     report_events.push_back({t_s, text});
     const ParsedText p = parse_text(text);
@@ -325,7 +361,7 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
     captures.push_back(c);
     (void)log.capture(t_ns, seq, c.pose, foxglove::Rgba{0.2, 0.6, 1.0, 1.0});
   };
-  ev.mode = [&](std::int64_t /*t_ns*/, const std::string& mode) { say(std::string("autopilot: mode ") + mode); };
+  ev.mode = [&](std::int64_t t_ns, const std::string& mode) { say(stamp(t_ns) + "autopilot: mode " + mode); };
   SimAutopilot autopilot(ac, vehicle, ev);
 
   const double timeout_s = o.timeout_s > 0.0 ? o.timeout_s : m.sim.max_duration_s;
@@ -341,6 +377,10 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
   std::int64_t ended_at = -1;
   const std::int64_t wall0 = mono_ns();
   double window_lag_s = 0.0;  // since the last progress line
+  std::int64_t handover = -1;
+  bool imu_was_off = false;
+  bool heartbeat_on = true;
+  bool operator_paused = false;
   say("serving " + m.name + ": LiDAR -> " + o.fw_address + ":" + std::to_string(o.lidar_port) + ", IMU node " +
       std::to_string(o.imu_node_id) + " on " + o.can_iface + ", " +
       (o.autopilot == AutopilotKind::kPx4 ? "PX4" : "ArduPilot") + " on udp " + std::to_string(o.mavlink_port) +
@@ -378,6 +418,36 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
     vehicle.step(kVehicleStepNs);
     t += kVehicleStepNs;
     track.push_back({t, vehicle.true_view_pose()});
+    if (handover < 0 && autopilot.companion_in_control()) {
+      handover = t;
+      result.handover_s = static_cast<double>(t - t0) * 1e-9;
+    }
+    if (handover >= 0) {
+      const double since_s = static_cast<double>(t - handover) * 1e-9;
+      const auto within = [since_s](double at_s, double for_s) {
+        return at_s >= 0.0 && since_s >= at_s && since_s < at_s + for_s;
+      };
+      const bool imu_off = within(fault.imu_stop_at_s, fault.imu_stop_for_s);
+      if (imu_off != imu_was_off) {
+        say(stamp(t) + (imu_off ? "fault: the IMU node stops" : "fault: the IMU node is back"));
+        imu_was_off = imu_off;
+      }
+      imu_bus.set_off(imu_off);
+      if (fault.heartbeat_stop_at_s >= 0.0 && since_s >= fault.heartbeat_stop_at_s && heartbeat_on) {
+        say(stamp(t) + "fault: the autopilot's heartbeat stops");
+        autopilot.set_heartbeat(false);
+        heartbeat_on = false;
+      }
+      const bool paused = within(fault.offboard_pause_at_s, fault.offboard_pause_for_s);
+      if (paused && !operator_paused && !ended) {
+        say(stamp(t) + "fault: the operator switches out of the companion's mode");
+        autopilot.take_control_back(t);
+        operator_paused = true;
+      } else if (!paused && operator_paused && !ended) {
+        say(stamp(t) + "fault: the operator hands control back");
+        operator_paused = !autopilot.engage(t);
+      }
+    }
     imu.advance(t, vehicle.state());
     autopilot.tick(t);
     if (step % kStepsPerCycle == 0) {
@@ -387,7 +457,24 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
         for (int i = 0; i < k; ++i) {
           const hal::Datagram d = lidar_link.datagram(static_cast<std::size_t>(i));
           ++result.lidar_packets;
-          result.lidar_send_failures += lidar_port.send_to(fw_lidar, d.payload) ? 0U : 1U;
+          if (chance(fault.lidar_drop)) {
+            ++result.lidar_dropped;
+            continue;
+          }
+          if (held_packet.empty() && chance(fault.lidar_reorder)) {
+            held_packet.assign(d.payload.begin(), d.payload.end());
+            ++result.lidar_reordered;
+            continue;
+          }
+          const int copies = chance(fault.lidar_duplicate) ? 2 : 1;
+          result.lidar_duplicated += static_cast<std::uint64_t>(copies - 1);
+          for (int c = 0; c < copies; ++c) {
+            result.lidar_send_failures += lidar_port.send_to(fw_lidar, d.payload) ? 0U : 1U;
+          }
+          if (!held_packet.empty()) {
+            result.lidar_send_failures += lidar_port.send_to(fw_lidar, held_packet) ? 0U : 1U;
+            held_packet.clear();
+          }
         }
       }
     }
@@ -445,6 +532,7 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
   result.link = autopilot.counters();
   result.imu_samples = imu.samples();
   result.imu_send_failures = imu.send_failures();
+  result.imu_frames_withheld = imu_bus.withheld();
   if (!log.close(error)) {
     return false;
   }

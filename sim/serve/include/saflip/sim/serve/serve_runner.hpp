@@ -26,6 +26,20 @@
 
 namespace saflip::sim {
 
+/// Faults injected into the simulated devices and autopilot (issue 11.2). Times are seconds after
+/// the autopilot handed control to the firmware (OFFBOARD / GUIDED entered); < 0: never.
+struct ServeFaults {
+  double lidar_drop = 0.0;            // probability a LiDAR packet is not sent
+  double lidar_duplicate = 0.0;       // probability a packet is sent twice
+  double lidar_reorder = 0.0;         // probability a packet is held back and sent after the next
+  double imu_stop_at_s = -1.0;        // the IMU node goes silent (RawIMU and NodeStatus) ...
+  double imu_stop_for_s = 0.0;        // ... for this long
+  double heartbeat_stop_at_s = -1.0;  // the autopilot stops sending HEARTBEAT, for good
+  double offboard_pause_at_s = -1.0;  // the operator switches to POSCTL / LOITER ...
+  double offboard_pause_for_s = 0.0;  // ... and back to OFFBOARD / GUIDED after this long
+  std::uint64_t seed = 1;
+};
+
 struct ServeOptions {
   std::string mission_path;  // the mission file (the firmware's configuration names it)
   AutopilotKind autopilot = AutopilotKind::kPx4;
@@ -37,10 +51,11 @@ struct ServeOptions {
   std::uint16_t mavlink_port = 14580;     // ours
   std::string can_iface = "vcan0";
   std::uint8_t imu_node_id = 42;
-  double timeout_s = 0.0;                       // 0: the mission's sim.max_duration_s
-  double offboard_loss_s = 1.0;                 // PX4 COM_OF_LOSS_T
-  double fw_exit_wait_s = 10.0;                 // after DONE: how long the firmware may take to stop beating
-  std::string fw_log_dir;                       // the firmware's log_dir; empty: <out>/<name>/fw_log
+  double timeout_s = 0.0;        // 0: the mission's sim.max_duration_s
+  double offboard_loss_s = 1.0;  // PX4 COM_OF_LOSS_T
+  double fw_exit_wait_s = 10.0;  // after DONE: how long the firmware may take to stop beating
+  std::string fw_log_dir;        // the firmware's log_dir; empty: <out>/<name>/fw_log
+  ServeFaults faults{};
   std::function<bool()> stop_requested;         // optional: SIGINT / SIGTERM
   std::function<void(const std::string&)> say;  // operator's view (stderr)
 };
@@ -56,6 +71,11 @@ struct ServeResult {
   std::uint64_t lidar_send_failures = 0;
   std::uint64_t imu_samples = 0;
   std::uint64_t imu_send_failures = 0;
+  std::uint64_t lidar_dropped = 0;  // injected faults
+  std::uint64_t lidar_duplicated = 0;
+  std::uint64_t lidar_reordered = 0;
+  std::uint64_t imu_frames_withheld = 0;
+  double handover_s = -1.0;      // when the firmware got control (simulated s since start)
   double max_lag_s = 0.0;        // how far the simulation fell behind its wall-clock schedule
   std::uint64_t late_steps = 0;  // steps more than 20 ms behind it (it catches up: no step is skipped)
   bool done_seen = false;
