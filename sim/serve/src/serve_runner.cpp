@@ -278,9 +278,9 @@ bool serve_mission(const SimMission& m, const ServeOptions& o, ServeResult& resu
 
   const std::int64_t t0 = kSimT0Ns;
   // Simulated seconds since the start, leading the operator's lines (tests time the reactions).
-  const auto stamp = [t0](std::int64_t t_ns) {
+  const auto stamp = [](std::int64_t t_ns) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f s ", static_cast<double>(t_ns - t0) * 1e-9);
+    std::snprintf(buf, sizeof buf, "%.2f s ", static_cast<double>(t_ns - kSimT0Ns) * 1e-9);
     return std::string(buf);
   };
   Multirotor vehicle(m.vehicle, m.start, t0);
