@@ -111,3 +111,15 @@ saflip_add_hil_mission(NAME hil_fault_imu_stop AUTOPILOT px4 CASE imu_stop SERVE
 saflip_add_hil_mission(NAME hil_fault_offboard_pause AUTOPILOT px4 CASE offboard_pause SERVE_ARGS --offboard-pause 12,10)
 saflip_add_hil_mission(NAME hil_fault_link_lost AUTOPILOT px4 CASE link_lost SERVE_ARGS --heartbeat-stop 12 --timeout 30)
 saflip_add_hil_mission(NAME hil_fault_flood AUTOPILOT px4 CASE flood)
+# saflip-fw signalled mid-mission; its log read back by @mcap/core (tests/log's npm fixture).
+find_program(SAFLIP_NODE_EXECUTABLE node)
+find_program(SAFLIP_NPM_EXECUTABLE npm)
+if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
+  set(mcap_reader_modules ${PROJECT_BINARY_DIR}/tests/log/mcap_reader/node_modules)
+  foreach(sig sigterm sigkill)
+    saflip_add_hil_mission(NAME hil_fault_${sig} AUTOPILOT px4 CASE ${sig}
+      SERVE_ARGS ${SAFLIP_NODE_EXECUTABLE} ${mcap_reader_modules} ${PROJECT_SOURCE_DIR}/tests/log/mcap_reader
+                 --timeout 40)
+    set_tests_properties(hil_fault_${sig} PROPERTIES FIXTURES_REQUIRED mcap_reader)
+  endforeach()
+endif()

@@ -8,11 +8,14 @@ Usage: mission_check.py CASE OUT_ROOT MISSION.yaml WORK FW_RC SERVE_RC
   imu_stop        the IMU node silent 2 s mid-sweep: stale (imu) HOLD, resumed, completes
   offboard_pause  the operator takes OFFBOARD away 10 s mid-mission: paused, resumed, no landmark skipped
   link_lost       the autopilot's heartbeat stops: HOLD within heartbeat_timeout_s, then it holds
-  flood           garbage UDP and CAN: counted and ignored, completes"""
+  flood           garbage UDP and CAN: counted and ignored, completes
+  sigterm         saflip-fw gets SIGTERM mid-mission: the autopilot holds, the log reads back whole
+  sigkill         saflip-fw gets SIGKILL mid-mission: the autopilot holds, the log reads up to its last chunk"""
 import csv
 import json
 import os
 import re
+import subprocess
 import sys
 
 case, out_root, mission_file, work, fw_rc, serve_rc = sys.argv[1:7]
@@ -114,6 +117,29 @@ elif case == "link_lost":
     checks["firmware_exit_0_on_sigterm"] = fw_rc == 0
     mm = re.search(r"(\d+) heartbeat losses", fw_log)
     checks["link_loss_counted"] = mm is not None and int(mm.group(1)) >= 1
+elif case in ("sigterm", "sigkill"):
+    # saflip-fw signalled mid-mission: the autopilot holds once the setpoints stop (its loss
+    # timeout); the flight log reads back with @mcap/core: whole after SIGTERM, up to its last
+    # chunk after SIGKILL.
+    checks["signal_sent"] = fw_rc == (0 if case == "sigterm" else 137)
+    checks["autopilot_held_on_setpoint_loss"] = serve["mavlink"]["offboard_losses"] >= 1 and find(
+        "autopilot: mode AUTO_LOITER") >= 0
+    checks["not_done"] = metrics["final_state"] != "DONE"
+    reader_dir = os.environ["SAFLIP_MCAP_READER_DIR"]
+    script = "read_mcap.cjs" if case == "sigterm" else "read_stream.cjs"
+    r = subprocess.run([os.environ["SAFLIP_NODE"], os.path.join(reader_dir, script), os.path.join(d, "fw_flight.mcap")],
+                       capture_output=True, text=True)
+    print("[mcap]", script, "exit", r.returncode, r.stdout[:300], r.stderr[-300:])
+    checks["flight_log_reads_back"] = r.returncode == 0
+    if r.returncode == 0:
+        got = json.loads(r.stdout)
+        if case == "sigterm":
+            checks["log_complete_with_summary"] = got["statistics"] is not None and got["streamMessages"] > 0
+        else:
+            checks["log_reads_up_to_last_chunk"] = len(got["messages"]) > 0
+            checks["log_was_cut_by_the_kill"] = not got["done"]
+    if case == "sigterm":
+        checks["hold_said_at_stop"] = "stopped by a signal" in fw_log
 elif case == "flood":
     checks.update(mission_ok)
     checks["serve_counted_garbage"] = serve["mavlink"]["garbage_bytes"] + serve["mavlink"]["dropped"] > 0

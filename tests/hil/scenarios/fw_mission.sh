@@ -7,10 +7,14 @@
 #   CASE full: no fault; sim run's bars. lidar_faults, imu_stop, offboard_pause, link_lost:
 #   the faults are sim serve's SERVE_ARGS. flood: garbage UDP to the LiDAR and MAVLink ports and
 #   malformed CAN frames on the bus from 15 s to 25 s. sigterm / sigkill: the firmware is signalled
-#   25 s after it started; its flight log must read back (MCAP_READER: node script, NODE_PATH).
+#   25 s after it started; its flight log must read back with @mcap/core: these cases take
+#   NODE NODE_PATH READER_DIR (tests/log/mcap_reader) before the SERVE_ARGS.
 set -u
 saflip=$1 fw=$2 mission=$3 autopilot=$4 check=$5 case=$6
 shift 6
+case "$case" in
+  sigterm | sigkill) export SAFLIP_NODE="$1" NODE_PATH="$2" SAFLIP_MCAP_READER_DIR="$3"; shift 3 ;;
+esac
 out="$HIL_WORK/out"
 cfg="$HIL_WORK/fw.yaml"
 rm -rf "$out" "$cfg" "$HIL_WORK/flood.log"
