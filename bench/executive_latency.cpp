@@ -219,13 +219,15 @@ int main(int argc, char** argv) {
 
   const auto period_us = static_cast<long>(std::llround(1e6 / rate_hz));
   const auto cycles = static_cast<std::uint64_t>(std::llround(duration_s * rate_hz));
-  const std::uint64_t block_cycles = std::max<std::uint64_t>(1, cycles / static_cast<std::uint64_t>(blocks));
-  std::vector<std::string> args = {cyclictest,
-                                   "-t1",
-                                   "-q",
-                                   "-i" + std::to_string(period_us),
-                                   "-l" + std::to_string(block_cycles),
-                                   "-h" + std::to_string(period_us)};
+  // Every period in one block or another: the first cycles % blocks blocks take one more.
+  blocks =
+      static_cast<int>(std::min<std::uint64_t>(static_cast<std::uint64_t>(blocks), std::max<std::uint64_t>(1, cycles)));
+  const auto block_cycles = [&](int b) {
+    const auto n = static_cast<std::uint64_t>(blocks);
+    return cycles / n + (static_cast<std::uint64_t>(b) < cycles % n ? 1 : 0);
+  };
+  std::vector<std::string> args = {
+      cyclictest, "-t1", "-q", "-i" + std::to_string(period_us), "-l", "-h" + std::to_string(period_us)};
   if (!no_mlock) {
     args.push_back("-m");
   }
@@ -248,12 +250,13 @@ int main(int argc, char** argv) {
   saflip::drivers::linux::MonotonicClock clock;
   saflip::rt::ExecutiveConfig cfg;
   cfg.rate_hz = rate_hz;
-  cfg.max_cycles = block_cycles;
+
   auto wake_latency = std::make_unique<saflip::rt::LatencyHistogram>();
   auto cycle_time = std::make_unique<saflip::rt::LatencyHistogram>();
   saflip::rt::ExecutiveHealth sum{};
   NearlyEmptyTask task;
-  const auto run_executive = [&] {
+  const auto run_executive = [&](int b) {
+    cfg.max_cycles = block_cycles(b);
     auto executive = std::make_unique<saflip::rt::Executive>(clock, cfg);
     executive->run(task);
     wake_latency->merge(executive->wake_latency());
@@ -266,15 +269,16 @@ int main(int argc, char** argv) {
   CyclictestHistogram ct_hist;
   std::string ct_error;
   for (int b = 0; b < blocks && ct_error.empty(); ++b) {
+    args[4] = "-l" + std::to_string(block_cycles(b));
     std::string text;
     if (concurrent) {
       std::thread reader([&] { text = run_cyclictest(args, ct_error); });
-      run_executive();
+      run_executive(b);
       reader.join();
     } else {
       // Alternating, so both see the same minutes of the machine but never compete for its CPUs.
       text = run_cyclictest(args, ct_error);
-      run_executive();
+      run_executive(b);
     }
     if (ct_error.empty() && !add_cyclictest_output(text, ct_hist)) {
       ct_error = "no histogram in cyclictest's output";

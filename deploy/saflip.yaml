@@ -40,8 +40,12 @@ loop:
   lock_memory: true         # mlockall (needs CAP_IPC_LOCK or a large RLIMIT_MEMLOCK; a warning otherwise)
 
 calibration:
-  lidar_extrinsic: {xyz_m: [0, 0, 0.15], rpy_deg: [0, 10, 0]}   # LiDAR in base_link (FLU)
-  camera_fov: {hfov_deg: 69.4, vfov_deg: 45}                    # the camera's calibrated field of view
+  # The LiDAR in base_link (FLU): typed here, or from saflip-calib lidar-camera's file (made with
+  # --camera-mount, so it holds T_base_lidar):  extrinsics_file: extrinsics.yaml
+  lidar_extrinsic: {xyz_m: [0, 0, 0.15], rpy_deg: [0, 10, 0]}
+  # The camera's field of view: typed here, or from saflip-calib intrinsics' file, whose raw-image
+  # FOV (through the lens distortion) the planner then flies:  camera_file: camera.yaml
+  camera_fov: {hfov_deg: 69.4, vfov_deg: 45}
   camera_yaw_deg: 0                                              # camera about body z (0: forward)
 
 log_dir: logs               # flight log (MCAP) and captures.csv, one folder per run

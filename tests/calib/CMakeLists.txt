@@ -11,7 +11,7 @@ add_dependencies(test_calib_cli saflip_calib_cli)
 saflip_add_test(NAME test_intrinsics_synthetic SOURCES test_intrinsics_synthetic.cpp
                 LIBS saflip_calib_intrinsics saflip_sim_calib_data)
 find_package(yaml-cpp REQUIRED)
-saflip_add_test(NAME test_lidar_camera SOURCES test_lidar_camera.cpp LIBS yaml-cpp Eigen3::Eigen TIMEOUT 600)
+saflip_add_test(NAME test_lidar_camera SOURCES test_lidar_camera.cpp LIBS saflip_camera yaml-cpp Eigen3::Eigen TIMEOUT 600)
 target_compile_definitions(test_lidar_camera PRIVATE SAFLIP_CALIB_CLI="$<TARGET_FILE:saflip_calib_cli>"
                                                      SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
 add_dependencies(test_lidar_camera saflip_calib_cli saflip_cli)

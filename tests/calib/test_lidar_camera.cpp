@@ -14,6 +14,8 @@
 #include <fstream>
 #include <string>
 
+#include "saflip/camera/extrinsics_file.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -100,6 +102,12 @@ TEST(LidarCamera, GivenTwelveSimulatedPoses_WhenCalibrated_ThenWithinAThirdOfADe
   const YAML::Node est = YAML::LoadFile(out);
   EXPECT_EQ(est["pairs"].size(), 12U);
   EXPECT_EQ(est["T_camera_lidar"]["rows"].as<int>(), 4);
+  // What the firmware reads back (rt_loop/camera) is what the tool wrote.
+  saflip::camera::ExtrinsicsFile read;
+  std::string error;
+  ASSERT_TRUE(saflip::camera::read_extrinsics_file(out, read, error)) << error;
+  EXPECT_TRUE(read.T_camera_lidar.matrix().isApprox(matrix(est["T_camera_lidar"]), 1e-9));
+  EXPECT_FALSE(read.has_T_base_lidar);
 }
 
 TEST(LidarCamera, GivenParallelBoards_WhenCalibrated_ThenRefusedAsDegenerate) {

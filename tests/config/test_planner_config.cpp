@@ -102,7 +102,8 @@ TEST_P(BadParams, GivenABadFile_WhenLoading_ThenTheMessageNamesFileKeyAndExpecta
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadParams,
     ::testing::Values(
-        BadCase{"missing version", "planner: {d_view_m: 20}\n", {"missing required key 'version'", "version: 1"}},
+        BadCase{
+            "missing version", "planner: {d_view_m: 20}\n", {"p.yaml:1: key 'version': missing, expected version: 1"}},
         BadCase{"wrong version", "version: 2\n", {"'version'", "[1, 1]", "got 2"}},
         BadCase{"unknown top key", "version: 1\nplaner: {}\n", {"p.yaml:2", "'planer'", "unknown key", "planner"}},
         BadCase{"unknown nested key",
@@ -164,7 +165,7 @@ TEST(MissionConfig, GivenNoWaypoints_WhenLoadingAMission_ThenMissingRequiredKey)
   MissionFile m;
   std::string error;
   EXPECT_FALSE(config::parse_mission("version: 1\n", "m.yaml", m, error));
-  EXPECT_NE(error.find("m.yaml: missing required key 'waypoints'"), std::string::npos) << error;
+  EXPECT_NE(error.find("m.yaml:1: key 'waypoints': missing, expected"), std::string::npos) << error;
   EXPECT_FALSE(config::parse_mission("version: 1\nwaypoints: []\n", "m.yaml", m, error));
   EXPECT_NE(error.find("1..256"), std::string::npos) << error;
 }

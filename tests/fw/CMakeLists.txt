@@ -29,7 +29,14 @@ foreach(config ${bad_configs})
                    -DKEY=${key} -DMESSAGE_FILE=${message_file} -P ${fw_check})
   set_tests_properties(fw.check.bad.${name} PROPERTIES LABELS "fw;unit")
 endforeach()
-set_tests_properties(fw.check.example fw.check.example_with_sim_mission PROPERTIES LABELS "fw;unit")
+# saflip-calib's files instead of typed figures: the raw-image FOV of OpenCV's left camera (67.79 x
+# 50.88 deg through its barrel distortion; 61.6 x 48.2 by the pinhole formula) and T_base_lidar.
+add_test(NAME fw.check.calibration_files
+         COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/good/calib_files.yaml
+                 "-DOUT_NEEDLE=camera FOV 67.79 x 50.88 deg; LiDAR in base_link at \\[0.050, 0.000, 0.150\\] m"
+                 -DEXPECT_RC=0 -P ${fw_check})
+set_tests_properties(fw.check.example fw.check.example_with_sim_mission fw.check.calibration_files
+                     PROPERTIES LABELS "fw;unit")
 
 # Flags and files that are not there: exit code 2 (a message naming the flag or the file).
 add_test(NAME fw.check.bad_flag

@@ -41,7 +41,7 @@ endif()
 # rt_loop/fw is saflip-fw's start-up and wiring (main, its configuration loader on yaml-cpp) and
 # the writers its non-real-time drainer runs (captures.csv); what runs on the real-time thread is
 # in the REALTIME targets it wires (rt_loop/app, cycle, executive, drivers).
-set(SAFLIP_EXCEPTIONS_ALLOWED_DIRS "rt_loop/config;rt_loop/log;rt_loop/fw"
+set(SAFLIP_EXCEPTIONS_ALLOWED_DIRS "rt_loop/config;rt_loop/camera;rt_loop/log;rt_loop/fw"
     CACHE STRING "Folders of flight code allowed to use exceptions (start-up loaders, the log)")
 if(CMAKE_EXPORT_COMPILE_COMMANDS)
   add_test(NAME lint.flight_code_without_exceptions

@@ -142,7 +142,7 @@ bool read_geofence(Reader& r, const YAML::Node& root, core::Geofence& g) {
 
 bool read_waypoints(Reader& r, const YAML::Node& root, bool required, core::MissionRoute& route) {
   if (!root["waypoints"]) {
-    return !required || r.fail_missing("waypoints", "a list of 1..256 [x, y, z] waypoints in map, metres");
+    return !required || r.fail_missing(root, "waypoints", "a list of 1..256 [x, y, z] waypoints in map, metres");
   }
   std::vector<std::vector<double>> w;
   if (!r.tuples(root, "waypoints", "", 3, 1, core::MissionRoute::kMaxWaypoints, w)) {
@@ -163,7 +163,7 @@ bool read_all(Reader& r, const YAML::Node& root, bool waypoints_required, Missio
     return false;
   }
   if (!root["version"]) {
-    return r.fail_missing("version", "version: " + std::to_string(kFileVersion));
+    return r.fail_missing(root, "version", "version: " + std::to_string(kFileVersion));
   }
   std::int64_t version = 0;
   if (!r.integer(root, "version", "", kFileVersion, kFileVersion, version)) {

@@ -62,9 +62,17 @@ bool Reader::fail(const YAML::Node& at, const std::string& key_path, const std::
   return false;
 }
 
-bool Reader::fail_missing(const std::string& key_path, const std::string& expected) {
+bool Reader::fail_missing(const YAML::Node& parent, const std::string& key_path, const std::string& expected) {
   if (error_.empty()) {
-    error_ = file_ + ": missing required key '" + key_path + "' (expected " + expected + ")";
+    std::string where = file_;
+    // The map the key belongs in; an empty document has no position, so the file's first line.
+    int line = 1;
+    if (parent.IsDefined() && !parent.IsNull()) {
+      const YAML::Mark m = parent.Mark();
+      line = m.line >= 0 ? m.line + 1 : 1;
+    }
+    where += ":" + std::to_string(line);
+    error_ = where + ": key '" + key_path + "': missing, expected " + expected;
   }
   return false;
 }

@@ -3,4 +3,4 @@
 # and loading happens once before the loop starts.
 saflip_add_library(NAME saflip_fw_config
   SOURCES src/fw_config.cpp
-  DEPENDS saflip_config saflip_drivers_ouster_json saflip_drivers_velodyne)
+  DEPENDS saflip_config saflip_camera saflip_drivers_ouster_json saflip_drivers_velodyne)

@@ -7,6 +7,7 @@
 // cannot be opened, a mission that ended in ABORT); 2 bad input (flags, configuration, mission),
 // with a message naming the file, line and key.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -51,8 +52,14 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "saflip-fw: warning: %s\n", w.c_str());
   }
   if (check) {
-    std::printf("saflip-fw: %s: configuration ok; mission from %s: %u waypoints\n", config_path.c_str(),
-                cfg.mission_source.c_str(), cfg.mission.route.count);
+    // What the planner will fly with, so an integrator sees that the calibration took effect.
+    const auto& view = cfg.mission.params.view;
+    const Eigen::Vector3d t = cfg.T_base_lidar.translation();
+    std::printf(
+        "saflip-fw: %s: configuration ok; mission from %s: %u waypoints; camera FOV %.2f x %.2f deg; "
+        "LiDAR in base_link at [%.3f, %.3f, %.3f] m\n",
+        config_path.c_str(), cfg.mission_source.c_str(), cfg.mission.route.count, view.hfov_rad * 180.0 / M_PI,
+        view.vfov_rad * 180.0 / M_PI, t.x(), t.y(), t.z());
     return 0;
   }
   return saflip::fw::run_firmware(cfg);

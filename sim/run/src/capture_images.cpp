@@ -27,7 +27,21 @@ bool write_capture_images(const SimMission& mission, const World& world, std::sp
   }
   const core::ViewParams& view = mission.mission.params.view;
   CaptureSetOptions o;
-  o.camera = Intrinsics::from_fov(view.hfov_rad, view.vfov_rad, mission.sim.image_width, mission.sim.image_height);
+  if (mission.sim.camera) {
+    // The calibrated camera, scaled to the rendered size: the field of view and the distortion (in
+    // normalised coordinates) stay the lens's.
+    o.camera = *mission.sim.camera;
+    const double sx = static_cast<double>(mission.sim.image_width) / o.camera.width;
+    const double sy = static_cast<double>(mission.sim.image_height) / o.camera.height;
+    o.camera.width = mission.sim.image_width;
+    o.camera.height = mission.sim.image_height;
+    o.camera.fx *= sx;
+    o.camera.cx *= sx;
+    o.camera.fy *= sy;
+    o.camera.cy *= sy;
+  } else {
+    o.camera = Intrinsics::from_fov(view.hfov_rad, view.vfov_rad, mission.sim.image_width, mission.sim.image_height);
+  }
   o.camera_yaw_in_body_rad = view.camera_yaw_rad;
   o.render.texture.seed = mission.sim.seed * 31 + 7;
   o.render.noise_sigma = mission.sim.image_noise;

@@ -2,12 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 
 #include "saflip/camera/camera_file.hpp"
+#include "saflip/camera/extrinsics_file.hpp"
 
 namespace saflip::sim {
 namespace {
@@ -161,7 +163,7 @@ bool read_building(Reader& r, const YAML::Node& n, BuildingParams& p) {
 bool read_world(Reader& r, const YAML::Node& root, const std::string& base_dir, WorldSpec& w) {
   const YAML::Node n = root["world"];
   if (!n) {
-    return r.fail_missing("world", "a world section (kind: pit_wall | plane_wall | building | mesh)");
+    return r.fail_missing(root, "world", "a world section (kind: pit_wall | plane_wall | building | mesh)");
   }
   if (!r.map_keys(n, "world", {"kind", "pit_wall", "recession", "plane_wall", "building", "mesh"})) {
     return false;
@@ -184,7 +186,7 @@ bool read_world(Reader& r, const YAML::Node& root, const std::string& base_dir, 
   if (w.kind == WorldKind::kMesh) {
     const YAML::Node m = n["mesh"];
     if (!m) {
-      return r.fail_missing("world.mesh", "a mesh section with a path (OBJ, PLY or STL)");
+      return r.fail_missing(n, "world.mesh", "a mesh section with a path (OBJ, PLY or STL)");
     }
     if (!r.map_keys(m, "world.mesh", {"path", "scale", "y_up"}) ||
         !read_string(r, m, "path", "world.mesh", w.mesh_path) ||
@@ -193,7 +195,7 @@ bool read_world(Reader& r, const YAML::Node& root, const std::string& base_dir, 
       return false;
     }
     if (w.mesh_path.empty()) {
-      return r.fail_missing("world.mesh.path", "the site model's file name");
+      return r.fail_missing(m, "world.mesh.path", "the site model's file name");
     }
     const std::filesystem::path p(w.mesh_path);
     if (p.is_relative() && !base_dir.empty()) {
@@ -203,7 +205,40 @@ bool read_world(Reader& r, const YAML::Node& root, const std::string& base_dir, 
   return true;
 }
 
-bool read_lidar(Reader& r, const YAML::Node& root, LidarSpec& l) {
+// lidar.extrinsics_file: the mount from saflip-calib lidar-camera's T_base_lidar (made with
+// --camera-mount), as saflip-fw's calibration.extrinsics_file reads it.
+bool read_lidar_extrinsics(Reader& r, const YAML::Node& n, const std::string& base_dir, LidarSpec& l) {
+  if (n["mount_m"] || n["mount_rpy_deg"]) {
+    return r.fail(n["extrinsics_file"], "lidar.extrinsics_file",
+                  "expected the mount once: either extrinsics_file or mount_m / mount_rpy_deg");
+  }
+  std::string file;
+  if (!read_string(r, n, "extrinsics_file", "lidar", file)) {
+    return false;
+  }
+  std::filesystem::path path(file);
+  if (path.is_relative() && !base_dir.empty()) {
+    path = std::filesystem::path(base_dir) / path;
+  }
+  camera::ExtrinsicsFile e;
+  std::string error;
+  if (!camera::read_extrinsics_file(path.string(), e, error)) {
+    return r.fail(n["extrinsics_file"], "lidar.extrinsics_file", "expected a usable extrinsics file: " + error);
+  }
+  if (!e.has_T_base_lidar) {
+    return r.fail(
+        n["extrinsics_file"], "lidar.extrinsics_file",
+        "expected T_base_lidar in " + path.string() + " (saflip-calib lidar-camera --camera-mount writes it)");
+  }
+  l.mount_m = e.T_base_lidar.translation();
+  // LidarSpec composes Rz(yaw) Ry(pitch) Rx(roll): the same Z-Y-X angles back, pitch in [-90, 90].
+  const Eigen::Matrix3d R = e.T_base_lidar.rotation();
+  l.mount_rpy_rad = Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                                    std::atan2(R(1, 0), R(0, 0)));
+  return true;
+}
+
+bool read_lidar(Reader& r, const YAML::Node& root, const std::string& base_dir, LidarSpec& l) {
   const YAML::Node n = root["lidar"];
   if (!n) {
     return true;
@@ -211,7 +246,8 @@ bool read_lidar(Reader& r, const YAML::Node& root, LidarSpec& l) {
   std::string model = "vlp16";
   std::vector<double> mount;
   std::vector<double> rpy;
-  if (!r.map_keys(n, "lidar", {"model", "rpm", "mount_m", "mount_rpy_deg", "range_noise_m", "max_range_m"}) ||
+  if (!r.map_keys(n, "lidar",
+                  {"model", "rpm", "mount_m", "mount_rpy_deg", "extrinsics_file", "range_noise_m", "max_range_m"}) ||
       !read_vector(r, n, "mount_rpy_deg", "lidar", 3, rpy) ||
       !r.choice(n, "model", "lidar", {"vlp16", "puck-lite", "vlp16-hires"}, model) ||
       !r.number(n, "rpm", "lidar", {300.0, 1200.0}, l.rpm) || !read_vector(r, n, "mount_m", "lidar", 3, mount) ||
@@ -231,13 +267,13 @@ bool read_lidar(Reader& r, const YAML::Node& root, LidarSpec& l) {
     }
     l.mount_rpy_rad = Eigen::Vector3d(rpy[0], rpy[1], rpy[2]) * kDeg;
   }
-  return true;
+  return !n["extrinsics_file"] || read_lidar_extrinsics(r, n, base_dir, l);
 }
 
 bool read_vehicle(Reader& r, const YAML::Node& root, VehicleParams& v, core::ViewPose& start) {
   const YAML::Node n = root["vehicle"];
   if (!n) {
-    return r.fail_missing("vehicle", "a vehicle section with start: [x, y, z, yaw_deg]");
+    return r.fail_missing(root, "vehicle", "a vehicle section with start: [x, y, z, yaw_deg]");
   }
   const std::string path = "vehicle";
   std::vector<double> s;
@@ -261,7 +297,7 @@ bool read_vehicle(Reader& r, const YAML::Node& root, VehicleParams& v, core::Vie
     return false;
   }
   if (s.empty()) {
-    return r.fail_missing("vehicle.start", "the start pose [x, y, z, yaw_deg] in map");
+    return r.fail_missing(n, "vehicle.start", "the start pose [x, y, z, yaw_deg] in map");
   }
   start = {{s[0], s[1], s[2]}, core::wrap_pi(s[3] * kDeg)};
   v.limits.yaw_rate_max_rps = yaw_rate_deg * kDeg;
@@ -358,7 +394,23 @@ bool valid_name(const std::string& s) {
 // `camera: {file: PATH}`: the FOV from a saflip-calib camera file instead of planner.hfov_deg /
 // vfov_deg. The planner takes the raw image's FOV, through the distortion: its footprint and
 // overlap are the images' as taken, and the pinhole formula understates a barrel lens by degrees.
-bool read_camera_fov(Reader& r, const YAML::Node& root, const std::string& base_dir, core::ViewParams& view) {
+// The calibrated camera in the renderer's terms: its pixel origin is the top-left pixel's corner,
+// OpenCV's (the camera file's) the top-left pixel's centre.
+Intrinsics render_intrinsics(const camera::Intrinsics& k) {
+  Intrinsics out;
+  out.width = k.width_px;
+  out.height = k.height_px;
+  out.fx = k.fx;
+  out.fy = k.fy;
+  out.cx = k.cx + 0.5;
+  out.cy = k.cy + 0.5;
+  out.model = k.model == camera::Model::kFisheye ? DistortionModel::kEquidistant : DistortionModel::kRadTan;
+  out.d = k.dist;
+  return out;
+}
+
+bool read_camera_fov(Reader& r, const YAML::Node& root, const std::string& base_dir, core::ViewParams& view,
+                     SimSettings& sim) {
   const YAML::Node cam = root["camera"];
   if (!cam) {
     return true;
@@ -382,6 +434,7 @@ bool read_camera_fov(Reader& r, const YAML::Node& root, const std::string& base_
   const camera::PlannerFov fov = camera::planner_fov(file);
   view.hfov_rad = fov.hfov_deg * kDeg;
   view.vfov_rad = fov.vfov_deg * kDeg;
+  sim.camera = render_intrinsics(file.intrinsics);
   return true;
 }
 
@@ -406,12 +459,12 @@ bool parse_sim_mission(const std::string& yaml_text, const std::string& name, co
       return false;
     }
     bool ok = config::read_mission_document(r, root, kSimSections, m.mission);
-    ok = ok && read_camera_fov(r, root, base_dir, m.mission.params.view);
+    ok = ok && read_camera_fov(r, root, base_dir, m.mission.params.view, m.sim);
     ok = ok && read_string(r, root, "name", "", m.name) && read_world(r, root, base_dir, m.world) &&
-         read_lidar(r, root, m.lidar) && read_vehicle(r, root, m.vehicle, m.start) && read_sim(r, root, m.sim) &&
-         read_roi(r, root, m.roi);
+         read_lidar(r, root, base_dir, m.lidar) && read_vehicle(r, root, m.vehicle, m.start) &&
+         read_sim(r, root, m.sim) && read_roi(r, root, m.roi);
     if (ok && m.name.empty()) {
-      ok = r.fail_missing("name", "the mission's name (letters, digits, '-', '_'): it names out/<name>/");
+      ok = r.fail_missing(root, "name", "the mission's name (letters, digits, '-', '_'): it names out/<name>/");
     }
     if (ok && !valid_name(m.name)) {
       ok = r.fail(root["name"], "name",

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "saflip/camera/camera_file.hpp"
+#include "saflip/camera/extrinsics_file.hpp"
 #include "saflip/config/yaml_reader.hpp"
 #include "saflip/ouster/ouster_metadata.hpp"
 
@@ -82,7 +84,7 @@ bool byte_id(Reader& r, const YAML::Node& map, const char* key, const std::strin
 
 bool require(Reader& r, const YAML::Node& map, const char* key, const std::string& path, const std::string& expected) {
   if (!map[key]) {
-    return r.fail_missing(Reader::join(path, key), expected);
+    return r.fail_missing(map, Reader::join(path, key), expected);
   }
   return true;
 }
@@ -90,7 +92,7 @@ bool require(Reader& r, const YAML::Node& map, const char* key, const std::strin
 bool read_lidar(Reader& r, const YAML::Node& root, const std::string& base_dir, LidarConfig& l) {
   const YAML::Node n = root["lidar"];
   if (!n) {
-    return r.fail_missing("lidar", "a map with model, port, ...");
+    return r.fail_missing(root, "lidar", "a map with model, port, ...");
   }
   if (!r.map_keys(n, "lidar", {"model", "port", "bind_address", "source_address", "ouster_metadata"})) {
     return false;
@@ -132,7 +134,7 @@ bool read_lidar(Reader& r, const YAML::Node& root, const std::string& base_dir, 
 bool read_imu(Reader& r, const YAML::Node& root, ImuConfig& imu, std::vector<std::string>& warnings) {
   const YAML::Node n = root["imu"];
   if (!n) {
-    return r.fail_missing("imu", "a map with kind: dronecan (can_interface, node_id) or kind: none");
+    return r.fail_missing(root, "imu", "a map with kind: dronecan (can_interface, node_id) or kind: none");
   }
   if (!r.map_keys(n, "imu", {"kind", "can_interface", "node_id"}) ||
       !require(r, n, "kind", "imu", "dronecan or none")) {
@@ -170,7 +172,7 @@ bool read_imu(Reader& r, const YAML::Node& root, ImuConfig& imu, std::vector<std
 bool read_mavlink(Reader& r, const YAML::Node& root, MavlinkConfig& m) {
   const YAML::Node n = root["mavlink"];
   if (!n) {
-    return r.fail_missing("mavlink", "a map with transport and its udp or serial settings");
+    return r.fail_missing(root, "mavlink", "a map with transport and its udp or serial settings");
   }
   if (!r.map_keys(n, "mavlink",
                   {"transport", "udp", "serial", "sysid", "compid", "autopilot_sysid", "autopilot_compid",
@@ -221,7 +223,7 @@ bool read_mavlink(Reader& r, const YAML::Node& root, MavlinkConfig& m) {
   }
   const YAML::Node s = n["serial"];
   if (!s) {
-    return r.fail_missing("mavlink.serial", "device and baud with transport: serial");
+    return r.fail_missing(n, "mavlink.serial", "device and baud with transport: serial");
   }
   std::int64_t baud = m.serial_baud;
   if (!r.map_keys(s, "mavlink.serial", {"device", "baud"}) ||
@@ -291,14 +293,75 @@ struct Calibration {
   double vfov_deg = 0.0;
   bool camera_yaw = false;
   double camera_yaw_deg = 0.0;
+  bool extrinsics_from_file = false;
+  Eigen::Isometry3d T_base_lidar_file = Eigen::Isometry3d::Identity();
 };
 
-bool read_calibration(Reader& r, const YAML::Node& root, Calibration& c) {
+// calibration.camera_file: the FOV from a saflip-calib camera file. The planner takes the raw
+// image's FOV, through the distortion (the footprint and overlap are the images' as taken; the
+// pinhole formula understates a barrel lens by degrees), as sim missions' camera.file does.
+bool read_camera_file_key(Reader& r, const YAML::Node& n, const std::string& base_dir, Calibration& c) {
+  std::string file;
+  if (!text(r, n, "camera_file", "calibration", "a saflip-calib camera file (camera.yaml)", file)) {
+    return false;
+  }
+  if (n["camera_fov"]) {
+    return r.fail(n["camera_file"], "calibration.camera_file",
+                  "expected the field of view once: either camera_file or camera_fov");
+  }
+  camera::CameraFile cam;
+  std::string error;
+  if (!camera::read_camera_file(resolve(base_dir, file), cam, error)) {
+    return r.fail(n["camera_file"], "calibration.camera_file", "expected a usable saflip-calib camera file: " + error);
+  }
+  const camera::PlannerFov fov = camera::planner_fov(cam);
+  c.fov = true;
+  c.hfov_deg = fov.hfov_deg;
+  c.vfov_deg = fov.vfov_deg;
+  return true;
+}
+
+// calibration.extrinsics_file: T_base_lidar from saflip-calib lidar-camera's file, which holds it
+// only when the tool was given the camera's mount (--camera-mount).
+bool read_extrinsics_file_key(Reader& r, const YAML::Node& n, const std::string& base_dir, Calibration& c) {
+  std::string file;
+  if (!text(r, n, "extrinsics_file", "calibration", "a saflip-calib extrinsics file (extrinsics.yaml)", file)) {
+    return false;
+  }
+  if (n["lidar_extrinsic"]) {
+    return r.fail(n["extrinsics_file"], "calibration.extrinsics_file",
+                  "expected the LiDAR's mount once: either extrinsics_file or lidar_extrinsic");
+  }
+  camera::ExtrinsicsFile e;
+  std::string error;
+  const std::string path = resolve(base_dir, file);
+  if (!camera::read_extrinsics_file(path, e, error)) {
+    return r.fail(n["extrinsics_file"], "calibration.extrinsics_file",
+                  "expected a usable saflip-calib extrinsics file: " + error);
+  }
+  if (!e.has_T_base_lidar) {
+    return r.fail(n["extrinsics_file"], "calibration.extrinsics_file",
+                  "expected T_base_lidar in " + path +
+                      " (it has T_camera_lidar only: run saflip-calib lidar-camera with --camera-mount)");
+  }
+  c.extrinsics_from_file = true;
+  c.T_base_lidar_file = e.T_base_lidar;
+  return true;
+}
+
+bool read_calibration(Reader& r, const YAML::Node& root, const std::string& base_dir, Calibration& c) {
   const YAML::Node n = root["calibration"];
   if (!n) {
     return true;
   }
-  if (!r.map_keys(n, "calibration", {"lidar_extrinsic", "camera_fov", "camera_yaw_deg"})) {
+  if (!r.map_keys(n, "calibration",
+                  {"lidar_extrinsic", "extrinsics_file", "camera_fov", "camera_file", "camera_yaw_deg"})) {
+    return false;
+  }
+  if (n["camera_file"] && !read_camera_file_key(r, n, base_dir, c)) {
+    return false;
+  }
+  if (n["extrinsics_file"] && !read_extrinsics_file_key(r, n, base_dir, c)) {
     return false;
   }
   if (const YAML::Node e = n["lidar_extrinsic"]) {
@@ -363,7 +426,7 @@ bool read_all(Reader& r, const YAML::Node& root, const std::string& base_dir, co
     return false;
   }
   if (!root["version"]) {
-    return r.fail_missing("version", "version: 1");
+    return r.fail_missing(root, "version", "version: 1");
   }
   std::int64_t version = 0;
   if (!r.integer(root, "version", "", config::kFileVersion, config::kFileVersion, version)) {
@@ -373,12 +436,13 @@ bool read_all(Reader& r, const YAML::Node& root, const std::string& base_dir, co
   std::string log_dir = "logs";
   std::string mission_file;
   if (!read_lidar(r, root, base_dir, c.lidar) || !read_imu(r, root, c.imu, c.warnings) ||
-      !read_mavlink(r, root, c.mavlink) || !read_loop(r, root, c.loop) || !read_calibration(r, root, cal) ||
+      !read_mavlink(r, root, c.mavlink) || !read_loop(r, root, c.loop) || !read_calibration(r, root, base_dir, cal) ||
       !text(r, root, "log_dir", "", "a folder path", log_dir) ||
       !text(r, root, "mission_file", "", "a mission file path", mission_file)) {
     return false;
   }
-  c.T_base_lidar = transform_from(cal.lidar_xyz_m, cal.lidar_rpy_deg);
+  c.T_base_lidar =
+      cal.extrinsics_from_file ? cal.T_base_lidar_file : transform_from(cal.lidar_xyz_m, cal.lidar_rpy_deg);
   c.log_dir = log_dir_override.empty() ? resolve(base_dir, log_dir) : log_dir_override;
 
   // The mission: from exactly one place.
@@ -405,7 +469,8 @@ bool read_all(Reader& r, const YAML::Node& root, const std::string& base_dir, co
     c.mission_source = file;
   } else {
     if (!has_inline) {
-      return r.fail_missing("mission_file", "a mission file (or --mission FILE, or the mission's sections inline)");
+      return r.fail_missing(root, "mission_file",
+                            "a mission file (or --mission FILE, or the mission's sections inline)");
     }
     std::vector<const char*> extra{kDeviceKeys.begin(), kDeviceKeys.end()};
     if (!config::read_mission_document(r, root, extra, c.mission)) {

@@ -29,7 +29,9 @@ class Reader {
 
   /// Records the first error only: later ones are consequences.
   bool fail(const YAML::Node& at, const std::string& key_path, const std::string& what);
-  bool fail_missing(const std::string& key_path, const std::string& expected);
+  /// `parent` is the map the key is missing from: its first line is the message's line (a missing
+  /// key has no position of its own).
+  bool fail_missing(const YAML::Node& parent, const std::string& key_path, const std::string& expected);
   [[nodiscard]] const std::string& error() const { return error_; }
   [[nodiscard]] const std::string& file() const { return file_; }
 

@@ -33,9 +33,11 @@
 //     priority: 0                   # SCHED_FIFO 1..99; 0: normal scheduling
 //     cpu: -1                       # pin to this CPU; -1: no pinning
 //     lock_memory: true
-//   calibration:                    # hand-typed keys (saflip-calib files to come)
-//     lidar_extrinsic: {xyz_m: [0, 0, 0.15], rpy_deg: [0, 10, 0]}   # T_base_lidar
-//     camera_fov: {hfov_deg: 69.4, vfov_deg: 45}                    # overrides planner's FOVs
+//   calibration:                    # saflip-calib's files, or the same figures typed by hand
+//     extrinsics_file: extrinsics.yaml   # T_base_lidar (saflip-calib lidar-camera --camera-mount)
+//     lidar_extrinsic: {xyz_m: [0, 0, 0.15], rpy_deg: [0, 10, 0]}   # ... or T_base_lidar typed
+//     camera_file: camera.yaml           # the raw image's FOV (saflip-calib intrinsics)
+//     camera_fov: {hfov_deg: 69.4, vfov_deg: 45}                    # ... or typed; overrides planner's
 //     camera_yaw_deg: 0                                              # camera about body z
 //   log_dir: logs                   # flight log and captures.csv
 //   mission_file: mission.yaml      # the mission: a mission file or a simulator mission file

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "saflip/config/planner_config.hpp"
+#include "saflip/sim/render/intrinsics.hpp"
 #include "saflip/sim/scoring/ground_truth.hpp"
 #include "saflip/sim/vehicle/multirotor.hpp"
 #include "saflip/sim/world/mesh_io.hpp"
@@ -79,6 +80,9 @@ struct SimSettings {
   double image_noise = 1.5;  // sensor noise, 8-bit levels
   double exposure_s = 0.0;   // > 0: motion blur over the exposure
   int image_supersample = 2;
+  // From `camera: {file: ...}`: the calibrated camera at the file's image size (rendering scales
+  // it to image_width x image_height); absent, a distortion-free pinhole spanning the planner's FOV.
+  std::optional<Intrinsics> camera;
 };
 
 struct SimMission {

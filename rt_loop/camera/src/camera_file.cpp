@@ -2,55 +2,17 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "saflip/config/yaml_reader.hpp"
+#include "yaml_file.hpp"
 
 namespace saflip::camera {
 namespace {
 
 using config::detail::Range;
 using config::detail::Reader;
-
-// A ROS matrix: {rows: R, cols: C, data: [R*C numbers]}.
-bool read_matrix(Reader& r, const YAML::Node& root, const char* key, int rows, int cols_min, int cols_max,
-                 std::vector<double>& out) {
-  const YAML::Node n = root[key];
-  const std::string expected =
-      "{rows: " + std::to_string(rows) + ", cols: " +
-      (cols_min == cols_max ? std::to_string(cols_min) : std::to_string(cols_min) + ".." + std::to_string(cols_max)) +
-      ", data: [numbers, row-major]}";
-  if (!n) {
-    return r.fail_missing(key, expected);
-  }
-  if (!n.IsMap() || !r.map_keys(n, key, {"rows", "cols", "data"})) {
-    return r.error().empty() ? r.fail(n, key, "expected " + expected + ", got " + Reader::describe(n)) : false;
-  }
-  std::int64_t nr = -1;
-  std::int64_t nc = -1;
-  if (!r.integer(n, "rows", key, rows, rows, nr) || !r.integer(n, "cols", key, cols_min, cols_max, nc)) {
-    return false;
-  }
-  if (nr < 0 || nc < 0) {
-    return r.fail(n, key, "expected " + expected + " (rows and cols are required)");
-  }
-  const YAML::Node data = n["data"];
-  const auto count = static_cast<std::size_t>(nr * nc);
-  if (!data.IsSequence() || data.size() != count) {
-    return r.fail(data.IsDefined() ? data : n, Reader::join(key, "data"),
-                  "expected a list of " + std::to_string(count) + " numbers, got " + Reader::describe(data));
-  }
-  out.assign(count, 0.0);
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!data[i].IsScalar() || !YAML::convert<double>::decode(data[i], out[i]) || !std::isfinite(out[i])) {
-      return r.fail(data[i], Reader::join(key, "data") + "[" + std::to_string(i) + "]",
-                    "expected a finite number, got " + Reader::describe(data[i]));
-    }
-  }
-  return true;
-}
+using detail::read_matrix;
 
 bool parse_root(const YAML::Node& root, Reader& r, CameraFile& out) {
   if (!root.IsMap()) {
@@ -68,10 +30,10 @@ bool parse_root(const YAML::Node& root, Reader& r, CameraFile& out) {
     return false;
   }
   if (w < 0) {
-    return r.fail_missing("image_width", "an integer in [1, 100000]");
+    return r.fail_missing(root, "image_width", "an integer in [1, 100000]");
   }
   if (h < 0) {
-    return r.fail_missing("image_height", "an integer in [1, 100000]");
+    return r.fail_missing(root, "image_height", "an integer in [1, 100000]");
   }
   c.intrinsics.width_px = static_cast<int>(w);
   c.intrinsics.height_px = static_cast<int>(h);
@@ -98,7 +60,7 @@ bool parse_root(const YAML::Node& root, Reader& r, CameraFile& out) {
     return false;
   }
   if (model.empty()) {
-    return r.fail_missing("distortion_model", "plumb_bob or equidistant");
+    return r.fail_missing(root, "distortion_model", "plumb_bob or equidistant");
   }
   std::vector<double> d;
   if (model == "plumb_bob") {
@@ -147,26 +109,13 @@ bool parse_root(const YAML::Node& root, Reader& r, CameraFile& out) {
 }  // namespace
 
 bool parse_camera_file(const std::string& text, const std::string& source, CameraFile& out, std::string& error) {
-  Reader r(source);
-  const bool ok = config::detail::catching_yaml_errors(source, error, [&] {
-    const YAML::Node root = YAML::Load(text);
-    return parse_root(root, r, out);
-  });
-  if (!ok && error.empty()) {
-    error = r.error();
-  }
-  return ok;
+  return detail::parse_document(text, source, error,
+                                [&](const YAML::Node& root, Reader& r) { return parse_root(root, r, out); });
 }
 
 bool read_camera_file(const std::string& path, CameraFile& out, std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
-    error = path + ": cannot open the camera file";
-    return false;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_camera_file(text.str(), path, out, error);
+  std::string text;
+  return detail::read_whole_file(path, "camera file", text, error) && parse_camera_file(text, path, out, error);
 }
 
 PlannerFov planner_fov(const CameraFile& cam) {
