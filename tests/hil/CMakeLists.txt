@@ -93,16 +93,26 @@ saflip_add_hil_test(NAME hil_socketcan_driver SCENARIO ${s}/socketcan_driver.sh 
 # UDP, the DroneCAN IMU on the vcan, PX4 or ArduPilot at the MAVLink link, the camera), scored from
 # ground truth. Real time (saflip-fw paces itself on CLOCK_MONOTONIC): a trimmed plane_wall, about
 # 45 s of flight, 60-75 s per test; labels hil and hil_mission, so CI can choose.
-# saflip_add_hil_mission(NAME <test> AUTOPILOT px4|ardupilot CASE <case> [SERVE_ARGS ...])
+# saflip_add_hil_mission(NAME <test> AUTOPILOT px4|ardupilot CASE <case> [MISSION name] [TIMEOUT s]
+#                        [SERVE_ARGS ...]); MISSION defaults to plane_wall_short (missions/<name>.yaml).
 function(saflip_add_hil_mission)
-  cmake_parse_arguments(ARG "" "NAME;AUTOPILOT;CASE" "SERVE_ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;AUTOPILOT;CASE;MISSION;TIMEOUT" "SERVE_ARGS" ${ARGN})
+  if(NOT ARG_MISSION)
+    set(ARG_MISSION plane_wall_short)
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
   saflip_add_hil_test(NAME ${ARG_NAME} SCENARIO ${s}/fw_mission.sh
-    ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_FW} ${CMAKE_CURRENT_SOURCE_DIR}/missions/plane_wall_short.yaml
+    ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_FW} ${CMAKE_CURRENT_SOURCE_DIR}/missions/${ARG_MISSION}.yaml
          ${ARG_AUTOPILOT} ${CMAKE_CURRENT_SOURCE_DIR}/mission_check.py ${ARG_CASE} ${ARG_SERVE_ARGS}
-    TIMEOUT 120 SERIAL LABELS hil_mission)
+    TIMEOUT ${ARG_TIMEOUT} SERIAL LABELS hil_mission)
 endfunction()
 saflip_add_hil_mission(NAME hil_mission_plane_wall_px4 AUTOPILOT px4 CASE full)
 saflip_add_hil_mission(NAME hil_mission_plane_wall_ardupilot AUTOPILOT ardupilot CASE full)
+# Around a building's corner (126 s of flight): the longest; the lead's call whether CI runs it.
+saflip_add_hil_mission(NAME hil_mission_building_corner_px4 AUTOPILOT px4 CASE full MISSION building_corner_short
+  TIMEOUT 200)
 # Faults, each its own flight (times in seconds after the firmware got control; the first
 # sweep runs from about 5 s to 20 s).
 saflip_add_hil_mission(NAME hil_fault_lidar_drops AUTOPILOT px4 CASE lidar_faults
