@@ -16,3 +16,5 @@ target_compile_definitions(test_lidar_camera PRIVATE SAFLIP_CALIB_CLI="$<TARGET_
                                                      SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
 add_dependencies(test_lidar_camera saflip_calib_cli saflip_cli)
 saflip_add_test(NAME test_camera_mission SOURCES test_camera_mission.cpp LIBS saflip_sim_run saflip_camera)
+saflip_add_test(NAME test_calib_data_noise SOURCES test_calib_data_noise.cpp
+                LIBS saflip_calib_intrinsics saflip_sim_calib_data yaml-cpp)

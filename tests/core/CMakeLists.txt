@@ -1,3 +1,4 @@
 saflip_add_test(NAME test_frames SOURCES test_frames.cpp LIBS saflip_core)
+# emulator_slow: 10k-query brute-force comparisons, over 3 min each under qemu-aarch64.
 saflip_add_test(NAME test_spatial_index SOURCES test_spatial_index.cpp LIBS saflip_core saflip_test_support
-                LABELS "unit;property")
+                LABELS "unit;property;emulator_slow")

@@ -122,5 +122,5 @@ endif()
 # per cycle (about 7 s: it runs at the real 50 Hz).
 saflip_add_test(NAME test_fw_alloc SOURCES test_fw_alloc.cpp
   LIBS saflip_rt_app saflip_drivers_mavlink_link saflip_drivers_lidar_source saflip_drivers_net saflip_drivers_linux
-       saflip_drivers_velodyne saflip_test_support LABELS "fw;unit")
+       saflip_drivers_velodyne saflip_test_support LABELS "fw;unit;needs_host_kernel")
 target_include_directories(test_fw_alloc PRIVATE ${PROJECT_SOURCE_DIR}/rt_loop/fw/src ${PROJECT_SOURCE_DIR}/tests/mavlink)

@@ -23,9 +23,12 @@ saflip_add_test(NAME test_pcap_reader
   SOURCES test_pcap_reader.cpp
   LIBS saflip_drivers_pcap saflip_test_support)
 
+# Label needs_host_kernel: real UDP sockets with SO_TIMESTAMPNS / SO_RXQ_OVFL, which qemu-user
+# does not emulate ("Protocol not available"), so the aarch64 run under the emulator leaves them out.
 saflip_add_test(NAME test_udp_receiver
   SOURCES test_udp_receiver.cpp
-  LIBS saflip_drivers_net saflip_test_support)
+  LIBS saflip_drivers_net saflip_test_support
+  LABELS "unit;needs_host_kernel")
 
 # The host tool end to end: runs the saflip binary on the real captures (not in a flight-only
 # build, which has no host tools).
@@ -42,4 +45,5 @@ endif()
 # The firmware's LiDAR path end to end: drivers/lidar_source's sources over a real UdpReceiver.
 saflip_add_test(NAME test_udp_lidar_source
   SOURCES test_udp_lidar_source.cpp
-  LIBS saflip_drivers_lidar_source saflip_drivers_net saflip_test_support)
+  LIBS saflip_drivers_lidar_source saflip_drivers_net saflip_test_support
+  LABELS "unit;needs_host_kernel")

@@ -7,8 +7,10 @@ saflip_add_test(NAME test_mavlink_golden SOURCES test_mavlink_golden.cpp golden_
   LIBS saflip_drivers_mavlink nlohmann_json::nlohmann_json LABELS golden)
 saflip_add_test(NAME test_mavlink_codec SOURCES test_mavlink_codec.cpp
   LIBS saflip_drivers_mavlink saflip_test_support)
+# Label needs_host_kernel: real UDP sockets with SO_TIMESTAMPNS / SO_RXQ_OVFL, which qemu-user
+# does not emulate ("Protocol not available"), and a pty's termios the same; so the aarch64 run under the emulator leaves them out.
 saflip_add_test(NAME test_mavlink_link SOURCES test_mavlink_link.cpp
-  LIBS saflip_drivers_mavlink_link saflip_test_support util)
+  LIBS saflip_drivers_mavlink_link saflip_test_support util LABELS "unit;needs_host_kernel")
 
 # `saflip mavlink dump` end to end, and its bad flags.
 if(TARGET saflip_cli)
@@ -43,7 +45,7 @@ if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
     SAFLIP_MAVLINK_NODE_MODULES="${peer_dir}/node_modules"
     SAFLIP_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_test(NAME mavlink_interop.NodeMavlinkBothWays COMMAND test_mavlink_interop)
-  set_tests_properties(mavlink_interop.NodeMavlinkBothWays PROPERTIES FIXTURES_REQUIRED mavlink_peer LABELS unit TIMEOUT 120)
+  set_tests_properties(mavlink_interop.NodeMavlinkBothWays PROPERTIES FIXTURES_REQUIRED mavlink_peer LABELS "unit;needs_host_kernel" TIMEOUT 120)
   # The fake autopilot other suites use, against MavlinkAutopilot (about 10 s of flying).
   saflip_add_executable(NAME test_fake_autopilot SOURCES test_fake_autopilot.cpp
     DEPENDS saflip_drivers_mavlink_link nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)

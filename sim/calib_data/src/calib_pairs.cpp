@@ -173,9 +173,10 @@ bool write_calib_data(const CalibDataOptions& opt, std::string& error) {
     const std::string name = buf;
     RenderOptions ro;
     ro.seed = opt.seed * 1000 + static_cast<std::uint64_t>(i);
-    // Detected-corner scatter grows with the image noise; 2 grey levels give about 0.2 px at this
-    // board's scale after cornerSubPix.
-    ro.noise_grey = 40.0 * opt.corner_noise_px;
+    // Detected-corner scatter grows with the image noise over a floor from blur and anti-aliasing
+    // (about 0.06 px): measured by PnP residuals on seeds 1-2, 8 grey levels gave 0.10 px RMS and 16
+    // gave 0.18 px, so 17.6 levels give the 0.2 px asked (tests/calib's corner-noise test checks it).
+    ro.noise_grey = 88.0 * opt.corner_noise_px;
     std::vector<std::uint8_t> grey;
     render_board(rays, opt.board, T_camera_lidar * T_lidar_board, ro, grey);
     if (!write_png_grey(opt.output_dir + "/" + name + ".png", cam.width_px, cam.height_px, grey, error)) {
