@@ -11,4 +11,5 @@ saflip_add_library(NAME saflip_core REALTIME
     src/safety.cpp
     src/mission.cpp
     src/planner.cpp
+    src/scan_deskew.cpp
   DEPENDS Eigen3::Eigen)
