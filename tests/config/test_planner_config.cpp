@@ -40,13 +40,14 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
   EXPECT_FALSE(p.view.distance_at_ref);
   EXPECT_DOUBLE_EQ(p.safety.clearance_min_m, 5.0);
   EXPECT_EQ(p.filter.mode, core::FilterMode::kCone);
+  EXPECT_TRUE(p.filter.deskew);  // the IMU's job on board (issue 11)
 }
 
 TEST(PlannerConfig, GivenEveryKey_WhenLoading_ThenEachValueArrivesInCoreUnits) {
   const std::string text = R"(version: 1
 planner: {d_view_m: 15, hfov_deg: 60, vfov_deg: 40, gamma_h: 0.7, gamma_v: 0.6, horizon: 20, camera_yaw_deg: -90,
           face_span_m: 12, distance_at_ref: true}
-filter: {mode: none, margin_deg: 2, range_min_m: 1, range_max_m: 80, ground_band_m: 8}
+filter: {mode: none, margin_deg: 2, range_min_m: 1, range_max_m: 80, ground_band_m: 8, deskew: false}
 mission: {locality_radius_m: 1.5, return_tolerance_m: 0.25, on_no_surface: return}
 safety: {clearance_min_m: 4, step_max_m: 12, lidar_max_age_s: 0.25, imu_max_age_s: 0.05, pose_max_age_s: 0.2, hold_timeout_s: 30}
 geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
@@ -67,6 +68,7 @@ geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
   EXPECT_DOUBLE_EQ(p.filter.range_min_m, 1.0);
   EXPECT_DOUBLE_EQ(p.filter.range_max_m, 80.0);
   EXPECT_DOUBLE_EQ(p.filter.ground_band_m, 8.0);
+  EXPECT_FALSE(p.filter.deskew);
   EXPECT_DOUBLE_EQ(p.mission.locality_radius_m, 1.5);
   EXPECT_DOUBLE_EQ(p.mission.return_tolerance_m, 0.25);
   EXPECT_EQ(p.mission.on_no_surface, core::NoSurfaceAction::kReturn);
@@ -130,6 +132,9 @@ INSTANTIATE_TEST_SUITE_P(
                 {"'planner.d_view_m'", "greater than safety.clearance_min_m (25)"}},
         BadCase{
             "bad filter mode", "version: 1\nfilter: {mode: cylinder}\n", {"'filter.mode'", "none, cone", "'cylinder'"}},
+        BadCase{"deskew not a boolean",
+                "version: 1\nfilter:\n  deskew: yes\n",
+                {"'filter.deskew'", "expected true or false", "'yes'", ":3:"}},
         BadCase{"range order",
                 "version: 1\nfilter: {range_min_m: 50, range_max_m: 40}\n",
                 {"'filter.range_max_m'", "greater than filter.range_min_m"}},

@@ -54,7 +54,9 @@ class IdealVehicle final : public saflip::hal::PoseSource, public saflip::hal::R
   ViewPose pose_;
 };
 
-// A 32 x 720 LiDAR at base_link that sees the plane wall x = kWallX, a new scan every poll.
+// A 32 x 720 LiDAR at base_link that sees the plane wall x = kWallX, a new scan every poll. With
+// `timed`, the scan was fired over the 0.1 s before the poll (column c at c x 0.1 s / 720, the
+// scan stamped 0.1 s before now), as a spinning sensor's is; otherwise every offset is 0.
 class WallLidar final : public saflip::hal::LidarSource {
  public:
   explicit WallLidar(const IdealVehicle& v) : vehicle_(v) { scan_.init(kRings, kColumns); }
@@ -73,11 +75,12 @@ class WallLidar final : public saflip::hal::LidarSource {
         }
         const double range = (kWallX - p.p_map_m.x()) / d_map.x();
         if (range > 0.0 && range < 120.0) {
-          scan_.set_point(scan_.index(r, c), (range * d_base).cast<float>(), static_cast<float>(range), 100, 0);
+          const std::uint32_t t_off = timed ? static_cast<std::uint32_t>(kScanNs * c / kColumns) : 0U;
+          scan_.set_point(scan_.index(r, c), (range * d_base).cast<float>(), static_cast<float>(range), 100, t_off);
         }
       }
     }
-    scan_.meta.t_ns = vehicle_.now_ns;
+    scan_.meta.t_ns = timed ? vehicle_.now_ns - kScanNs : vehicle_.now_ns;
     scan_.meta.complete = true;
     scan_.meta.sequence = seq_++;
     ++counters_.scans_complete;
@@ -92,6 +95,8 @@ class WallLidar final : public saflip::hal::LidarSource {
   [[nodiscard]] std::uint32_t rings() const override { return kRings; }
   [[nodiscard]] std::uint32_t max_columns() const override { return kColumns; }
   bool silent = false;
+  bool timed = false;
+  static constexpr std::int64_t kScanNs = 100'000'000;
 
  private:
   static constexpr std::uint32_t kRings = 32;
@@ -111,6 +116,7 @@ class SteadyImu final : public saflip::hal::ImuSource {
     out[0] = saflip::hal::ImuSample{};
     out[0].t_ns = now_ns;
     out[0].f_flu_m_s2 = {0.0, 0.0, 9.81};
+    out[0].omega_flu_rad_s = omega;
     last_ = now_ns;
     ++samples_;
     return 1;
@@ -119,6 +125,7 @@ class SteadyImu final : public saflip::hal::ImuSource {
     return {saflip::hal::ImuHealth::kOk, last_, samples_, 0};
   }
   bool silent = false;
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();  // the rate every sample reports
 
  private:
   std::int64_t last_ = 0;

@@ -322,6 +322,83 @@ TEST(FlightCycle, GivenLidarDropsAndARefusingLink_WhenStepped_ThenHealthSumsDrop
   EXPECT_EQ(rig.cycle.last_frame().health.reference_send_failures, 4U);
 }
 
+// Deskew (filter.deskew, on by default): the planned scan is the arrived one moved to the time
+// of the pose that places it, each point by its own offset; off, it is the scan as it came.
+TEST(FlightCycle, GivenYawRateAndTimedScans_WhenPlanned_ThenThePlannedScanIsDeskewedToItsPoseTime) {
+  constexpr double kRate = 0.5;  // rad/s about body z
+  for (const bool on : {true, false}) {
+    Rig rig;
+    rig.params.filter.deskew = on;
+    rig.lidar.timed = true;
+    rig.imu.omega = {0.0, 0.0, kRate};
+    ASSERT_TRUE(rig.init());
+    // The vehicle stays put (ideal autopilot, hovering at its start); the IMU reports a turn, so
+    // the deskewed points are the raw ones turned by kRate x (t_i - t_ref).
+    rig.vehicle.follow = false;
+    rig.lidar.silent = true;  // the IMU first: a scan needs rates over its whole window
+    for (int i = 0; i < 8; ++i) {
+      rig.step();
+    }
+    rig.lidar.silent = false;
+    for (int i = 0; i < 20 && !rig.cycle.last_frame().planned; ++i) {
+      rig.step();
+    }
+    ASSERT_TRUE(rig.cycle.last_frame().planned);
+    const saflip::hal::LidarScan& planned = rig.cycle.planned_scan();
+    WallLidar raw_source(rig.vehicle);
+    raw_source.timed = true;
+    saflip::hal::LidarScan raw;
+    ASSERT_TRUE(raw.init(raw_source.rings(), raw_source.max_columns()));
+    ASSERT_EQ(raw_source.poll(raw), saflip::hal::LidarPoll::kScan);
+    const std::int64_t t_ref = rig.t_ns;  // the pose the scan was placed with: taken at its arrival
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < planned.size(); ++i) {
+      if (planned.valid()[i] == 0) {
+        continue;
+      }
+      const double dt_s = static_cast<double>(planned.meta.t_ns + planned.t_offset_ns()[i] - t_ref) * 1e-9;
+      const Eigen::Vector3d p = raw.xyz_m()[i].cast<double>();
+      const Eigen::Vector3d expected =
+          on ? Eigen::Vector3d(Eigen::AngleAxisd(kRate * dt_s, Eigen::Vector3d::UnitZ()) * p) : p;
+      ASSERT_NEAR((planned.xyz_m()[i].cast<double>() - expected).norm(), 0.0, 1e-4) << i;
+      moved += (expected - p).norm() > 0.1 ? 1U : 0U;
+    }
+    const saflip::rt::Health& h = rig.cycle.health();
+    EXPECT_EQ(h.deskew_on, on);
+    EXPECT_EQ(h.deskew.scans_deskewed, on ? 1U : 0U);
+    EXPECT_EQ(h.scans_not_deskewed, 0U);
+    if (on) {
+      EXPECT_GT(moved, 1000U);  // the test can fail: most points move by decimetres
+    }
+  }
+}
+
+TEST(FlightCycle, GivenScansWithoutTimeOffsets_WhenPlanned_ThenPlannedAsTheyCameAndCounted) {
+  Rig rig;  // the fake LiDAR without `timed`: every offset 0
+  rig.imu.omega = {0.0, 0.0, 0.5};
+  ASSERT_TRUE(rig.init());
+  for (int i = 0; i < 40; ++i) {
+    rig.step();
+  }
+  const saflip::rt::Health& h = rig.cycle.health();
+  EXPECT_GT(h.deskew.scans_without_time_offsets, 0U);
+  EXPECT_EQ(h.scans_not_deskewed, h.deskew.scans_without_time_offsets);
+  EXPECT_EQ(h.deskew.scans_deskewed, 0U);
+}
+
+TEST(FlightCycle, GivenImuNone_WhenInit_ThenNothingIsDeskewed) {
+  Rig rig;
+  rig.lidar.timed = true;
+  saflip::rt::CycleConfig cfg;
+  cfg.imu_required = false;
+  ASSERT_TRUE(rig.cycle.init(cfg, rig.params, rig.route, rig.io));
+  for (int i = 0; i < 20; ++i) {
+    rig.step();
+  }
+  EXPECT_FALSE(rig.cycle.health().deskew_on);
+  EXPECT_EQ(rig.cycle.health().deskew.scans_deskewed, 0U);
+}
+
 TEST(FlightCycle, GivenStartedMission_WhenStepped_ThenNoAllocationNoPageFault) {
   Rig rig;
   ASSERT_TRUE(rig.init());
@@ -337,6 +414,30 @@ TEST(FlightCycle, GivenStartedMission_WhenStepped_ThenNoAllocationNoPageFault) {
   const auto stats = guard.stop();
   EXPECT_TRUE(saflip::test::no_alloc_no_fault(stats));
   EXPECT_TRUE(rig.cycle.last_frame().have_pose);
+}
+
+// Deskew on and every scan timed and turning, guarded while the mission is still planning, so
+// plans inside the guard deskew whole scans.
+TEST(FlightCycle, GivenDeskewAndPlansInFlight_WhenStepped_ThenNoAllocationNoPageFault) {
+  Rig rig;
+  rig.lidar.timed = true;
+  rig.imu.omega = {0.01, -0.02, 0.3};
+  ASSERT_TRUE(rig.init());
+  for (int i = 0; i < 14; ++i) {  // the IMU covers a sweep from the 6th cycle; first deskews, first touches
+    rig.step();
+    rig.drain_events();
+  }
+  ASSERT_GT(rig.cycle.health().deskew.scans_deskewed, 2U);
+  const saflip::rt::Health before = rig.cycle.health();
+  saflip::test::AllocGuard guard;
+  for (int i = 0; i < 10; ++i) {
+    rig.step();
+  }
+  const auto stats = guard.stop();
+  EXPECT_TRUE(saflip::test::no_alloc_no_fault(stats));
+  EXPECT_NE(rig.cycle.state(), MissionState::kDone);
+  EXPECT_GT(rig.cycle.health().deskew.scans_deskewed, before.deskew.scans_deskewed + 5);
+  EXPECT_EQ(rig.cycle.health().scans_not_deskewed, before.scans_not_deskewed);
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ bool read_filter(Reader& r, const YAML::Node& root, core::FilterParams& f) {
   if (!n) {
     return true;
   }
-  if (!r.map_keys(n, "filter", {"mode", "margin_deg", "range_min_m", "range_max_m", "ground_band_m"})) {
+  if (!r.map_keys(n, "filter", {"mode", "margin_deg", "range_min_m", "range_max_m", "ground_band_m", "deskew"})) {
     return false;
   }
   std::string mode = f.mode == core::FilterMode::kNone ? "none" : "cone";
@@ -59,7 +59,8 @@ bool read_filter(Reader& r, const YAML::Node& root, core::FilterParams& f) {
                   r.number(n, "margin_deg", "filter", Range{0.0, 45.0}, margin_deg) &&
                   r.number(n, "range_min_m", "filter", Range{0.0, 1e4}, f.range_min_m) &&
                   r.number(n, "range_max_m", "filter", Range{0.0, 1e4, true, false}, f.range_max_m) &&
-                  r.number(n, "ground_band_m", "filter", Range{0.0, 1e4}, f.ground_band_m);
+                  r.number(n, "ground_band_m", "filter", Range{0.0, 1e4}, f.ground_band_m) &&
+                  r.boolean(n, "deskew", "filter", f.deskew);
   f.mode = mode == "none" ? core::FilterMode::kNone : core::FilterMode::kCone;
   f.margin_rad = core::deg_to_rad(margin_deg);
   if (ok && !(f.range_min_m < f.range_max_m)) {

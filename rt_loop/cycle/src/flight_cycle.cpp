@@ -29,6 +29,12 @@ bool FlightCycle::init(const CycleConfig& cfg, const core::PlannerParams& params
   if (rings == 0 || columns == 0 || !scans_[0].init(rings, columns) || !scans_[1].init(rings, columns)) {
     return false;
   }
+  deskew_on_ = params.filter.deskew && cfg.imu_required;
+  if (deskew_on_ && !deskew_.init(core::DeskewParams{}, cfg.T_base_sensor)) {
+    return false;
+  }
+  scan_motion_valid_ = false;
+  scans_not_deskewed_ = 0;
   planner_ = std::make_unique<core::Planner>();
   if (!planner_->init(params, route, rings * columns, rings)) {
     return false;
@@ -103,7 +109,16 @@ void FlightCycle::hold_at_vehicle() {
 void FlightCycle::plan_on_scan(const core::MissionInput& in) {
   std::swap(incoming_, planned_);
   T_map_sensor_planned_ = T_map_sensor_scan_;
-  const hal::LidarScan& scan = scans_[planned_];
+  hal::LidarScan& scan = scans_[planned_];
+  if (deskew_on_) {
+    // Before scan processing: to the time of the pose T_map_sensor_planned_ was made with.
+    const hal::LidarScan::RawPoints raw = scan.raw_points();
+    const core::DeskewPoints points{std::span(raw.xyz_m, scan.size()), scan.t_offset_ns(), scan.valid(),
+                                    scan.meta.t_ns};
+    if (!scan_motion_valid_ || deskew_.deskew(points, scan_motion_) != core::DeskewResult::kDeskewed) {
+      ++scans_not_deskewed_;
+    }
+  }
   core::ScanView view;
   view.points_sensor = scan.xyz_m();
   view.rings = scan.rings();
@@ -172,6 +187,11 @@ void FlightCycle::step(std::int64_t now_ns) {
   if (n_imu > 0) {
     times_.imu_t_ns = imu_batch_[n_imu - 1].t_ns;
   }
+  if (deskew_on_) {
+    for (std::size_t i = 0; i < n_imu; ++i) {
+      (void)deskew_.add_rate(imu_batch_[i].t_ns, imu_batch_[i].omega_flu_rad_s);  // refusals are counted
+    }
+  }
   if (!cfg_.imu_required) {
     times_.imu_t_ns = now_ns;
   }
@@ -196,9 +216,11 @@ void FlightCycle::step(std::int64_t now_ns) {
     have_scan_ = true;
     scan_pending_ = true;
     times_.lidar_t_ns = incoming.meta.t_ns;
-    // The scan is placed with the pose at its arrival; per-point motion during the sweep is
-    // not compensated (the vehicle moves centimetres in a 0.1 s revolution at inspection speed).
+    // The scan is placed with the pose at its arrival, and deskewed to that pose's time when it
+    // is planned on (without deskew the motion during the sweep is left in the points).
     T_map_sensor_scan_ = pose_.pose.transform() * cfg_.T_base_sensor;
+    scan_motion_valid_ = have_pose_;
+    scan_motion_ = core::DeskewMotion{pose_.t_ns, pose_.pose.q_map_base, pose_.v_map_m_s};
   }
 
   if (have_pose_ && paused_) {
@@ -267,6 +289,9 @@ void FlightCycle::step(std::int64_t now_ns) {
   h.reference_send_failures = reference_send_failures_;
   h.telemetry_dropped = io_.telemetry != nullptr ? io_.telemetry->dropped() : 0;
   h.pose_resets = pose_resets_;
+  h.deskew_on = deskew_on_;
+  h.deskew = deskew_.counters();
+  h.scans_not_deskewed = scans_not_deskewed_;
 
   frame_.t_ns = now_ns;
   frame_.cycle = cycle_;

@@ -62,6 +62,11 @@ struct FilterParams {
   // d_view (20 m x tan(27.5 deg) = 10.4 m would cut the face) - so the default is off and
   // missions over a bench floor set it (e.g. 8 m).
   double ground_band_m = 0.0;
+  // Move every point of a scan to one time with the IMU's rate and the pose's velocity before
+  // the scan is processed (core/scan_deskew.hpp; done by the flight cycle, not by the planner).
+  // On by default: the IMU is there for it; off gives the raw sweep (a vehicle without an IMU
+  // for saflip, `imu: none`, is never deskewed).
+  bool deskew = true;
 };
 
 /// What the mission does when no point of the surface of interest is left (DESIGN 4.3, 4.4).

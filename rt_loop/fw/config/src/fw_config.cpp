@@ -149,7 +149,8 @@ bool read_imu(Reader& r, const YAML::Node& root, ImuConfig& imu, std::vector<std
       return r.fail(at, n["can_interface"] ? "imu.can_interface" : "imu.node_id",
                     "expected no CAN settings with kind: none");
     }
-    warnings.push_back(r.file() + ": imu.kind is none: no IMU is read and IMU staleness is not checked");
+    warnings.push_back(r.file() +
+                       ": imu.kind is none: no IMU is read, IMU staleness is not checked and scans are not deskewed");
     return true;
   }
   imu.kind = ImuKind::kDroneCan;

@@ -19,6 +19,8 @@
 //     range_min_m: 0.5               # >= 0
 //     range_max_m: 100               # > range_min_m
 //     ground_band_m: 0               # >= 0; points lower than vehicle z - band are not surface; 0 = off
+//     deskew: true                   # true | false; move each scan's points to one time with the IMU
+//                                    # rate and the pose velocity (core/scan_deskew.hpp); needs an IMU
 //   mission:                         # DESIGN 4.4
 //     locality_radius_m: 0           # >= 0; 0 = half a horizontal step
 //     return_tolerance_m: 0.5        # > 0

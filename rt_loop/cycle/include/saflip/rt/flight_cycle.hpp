@@ -2,8 +2,8 @@
 // One cycle of the flight software (DESIGN 6), over HAL interfaces only and with no OS call:
 //
 //   take what the sensors delivered (IMU samples, the newest pose, a completed LiDAR scan)
-//   -> when it is time to plan: scan processing + both indexes + horizon + mission + safety
-//      (core::Planner) on the newest scan
+//   -> when it is time to plan: deskew the newest scan (filter.deskew), then scan processing +
+//      both indexes + horizon + mission + safety (core::Planner) on it
 //   -> emit the reference -> update health -> push telemetry and mission events into lock-free
 //      rings a non-real-time thread drains.
 //
@@ -25,6 +25,13 @@
 // scan placed with the old estimate are dropped; the cycle holds at the new pose and replans on the
 // next scan.
 //
+// Deskew (core/scan_deskew.hpp, `filter.deskew`, on by default, never with `imu: none`): every IMU
+// sample's rate goes into the deskewer's history as it arrives; a scan is placed in map with the
+// pose taken at its arrival, so that pose's time is the scan's reference time, and the scan is
+// deskewed to it when the planner takes it (only planned scans are deskewed: a scan replaced by
+// the next before a plan costs nothing). A scan that cannot be deskewed (no per-point times, the
+// IMU silent over its window, no pose at its arrival) is planned on as it came, and counted.
+//
 // Threading: one thread (the real-time one). init() allocates; step() does not (guard-tested).
 
 #include <array>
@@ -33,6 +40,7 @@
 #include <span>
 
 #include "saflip/core/planner.hpp"
+#include "saflip/core/scan_deskew.hpp"
 #include "saflip/hal/imu.hpp"
 #include "saflip/hal/lidar.hpp"
 #include "saflip/hal/pose.hpp"
@@ -66,7 +74,10 @@ struct Health {
   std::uint32_t planner_refused_scans = 0;
   std::uint64_t reference_send_failures = 0;
   std::uint64_t telemetry_dropped = 0;
-  std::uint64_t pose_resets = 0;  // reset_epoch changes seen
+  std::uint64_t pose_resets = 0;         // reset_epoch changes seen
+  bool deskew_on = false;                // filter.deskew and an IMU
+  core::DeskewCounters deskew{};         // scans deskewed / passed through, rates refused
+  std::uint64_t scans_not_deskewed = 0;  // planned on as they came while deskew_on (sum of the reasons)
 };
 
 /// What one cycle hands to the non-real-time side. A fixed-size value: copying never allocates.
@@ -165,6 +176,11 @@ class FlightCycle {
   std::size_t incoming_ = 0;
   std::size_t planned_ = 1;
   std::array<hal::ImuSample, 64> imu_batch_{};
+  bool deskew_on_ = false;
+  core::ScanDeskew deskew_;
+  bool scan_motion_valid_ = false;    // a pose was there when the incoming scan arrived
+  core::DeskewMotion scan_motion_{};  // that pose: the incoming scan's reference time and motion
+  std::uint64_t scans_not_deskewed_ = 0;
   hal::PoseEstimate pose_{};
   bool have_pose_ = false;
   bool have_scan_ = false;

@@ -1,0 +1,22 @@
+# saflip-fw --check must refuse this with exit code 2 naming key 'filter.deskew'
+version: 1
+lidar:
+  model: vlp16
+  port: 2368
+  bind_address: 0.0.0.0
+imu:
+  kind: dronecan
+  can_interface: can0
+  node_id: 42
+mavlink:
+  transport: udp
+  udp: {bind_address: 0.0.0.0, port: 14540}
+  setpoint_rate_hz: 20
+loop: {rate_hz: 50, priority: 0, lock_memory: true}
+calibration:
+  lidar_extrinsic: {xyz_m: [0, 0, 0.15], rpy_deg: [0, 10, 0]}
+  camera_fov: {hfov_deg: 69.4, vfov_deg: 45}
+log_dir: logs
+filter:
+  deskew: yes
+waypoints: [[0, 0, 10], [10, 0, 10]]
