@@ -8,3 +8,4 @@ add_test(NAME sim_cli.BadMissionFileExitsTwo
          COMMAND ${CMAKE_COMMAND} -DSAFLIP=$<TARGET_FILE:saflip_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_mission.cmake)
 set_tests_properties(sim_cli.BadMissionFileExitsTwo PROPERTIES LABELS unit TIMEOUT 60)
+saflip_add_test(NAME test_sim_deskew SOURCES test_sim_deskew.cpp LIBS saflip_sim_run)

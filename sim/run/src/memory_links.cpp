@@ -60,7 +60,9 @@ int MemoryCanBus::End::send(const hal::CanFrame& frame) {
     ++health_.tx_would_block;
     return 0;
   }
-  q.frames[static_cast<std::size_t>(q.head % bus_->capacity_)] = frame;
+  hal::CanFrame& slot = q.frames[static_cast<std::size_t>(q.head % bus_->capacity_)];
+  slot = frame;
+  slot.t_ns = (side_ == 0 ? bus_->b_ : bus_->a_).t_ns_;  // arrives as it is sent: the peer's time now
   ++q.head;
   ++health_.tx_frames;
   return 1;
@@ -71,7 +73,6 @@ int MemoryCanBus::End::receive(std::span<hal::CanFrame> out) {
   std::size_t n = 0;
   while (n < out.size() && q.tail < q.head) {
     out[n] = q.frames[static_cast<std::size_t>(q.tail % bus_->capacity_)];
-    out[n].t_ns = t_ns_;
     ++q.tail;
     ++n;
   }

@@ -14,8 +14,8 @@ void SimClock::step() {
   rig_.vehicle->step(kVehicleStepNs);
   t_ns_ += kVehicleStepNs;
   lidar_track_.push_back({t_ns_, rig_.vehicle->true_view_pose()});
+  rig_.can_bus->b().set_time(t_ns_);  // before the IMU sends: its frames arrive now
   rig_.imu->advance(t_ns_, rig_.vehicle->state());
-  rig_.can_bus->b().set_time(t_ns_);
   rig_.autopilot->set_time(t_ns_);
 }
 

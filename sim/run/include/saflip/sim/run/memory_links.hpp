@@ -55,7 +55,10 @@ class MemoryCanBus {
     int receive(std::span<hal::CanFrame> out) override;
     [[nodiscard]] bool fd_enabled() const override { return false; }
     [[nodiscard]] hal::CanBusHealth health() const override { return health_; }
-    /// Receive time stamped on frames this end reads (the simulator's clock).
+    /// The simulator's clock at this end: a frame sent to this end is stamped with it when it is
+    /// sent (the bus delivers at once), as the kernel stamps a frame when it arrives - not when
+    /// the flight software gets round to reading it, which would give every sample of a cycle
+    /// one stamp and leave the deskew's rate integration no time between them.
     void set_time(std::int64_t t_ns) { t_ns_ = t_ns; }
 
    private:
