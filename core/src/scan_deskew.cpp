@@ -177,16 +177,24 @@ DeskewResult ScanDeskew::deskew(const DeskewPoints& points, const DeskewMotion& 
   for (std::int64_t k = 0; k <= knots; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const Eigen::Matrix3d dR = R_ref_t * rotations_[ku];
-    knots_[ku].A = (R_sb * dR * R_bs_).cast<float>();
-    knots_[ku].c = (R_sb * (dR * t_bs_) + t_sb).cast<float>();
+    const Eigen::Matrix3d A = R_sb * dR * R_bs_;
+    const Eigen::Vector3d c = R_sb * (dR * t_bs_) + t_sb;
+    for (Eigen::Index r = 0; r < 3; ++r) {
+      const auto row = static_cast<std::size_t>(4 * r);
+      for (Eigen::Index col = 0; col < 3; ++col) {
+        knots_[ku].m[row + static_cast<std::size_t>(col)] = static_cast<float>(A(r, col));
+      }
+      knots_[ku].m[row + 3] = static_cast<float>(c(r));
+    }
   }
   for (std::int64_t k = 0; k < knots; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    knots_[ku].dA = knots_[ku + 1].A - knots_[ku].A;
-    knots_[ku].dc = knots_[ku + 1].c - knots_[ku].c;
+    for (std::size_t j = 0; j < 12; ++j) {
+      knots_[ku].dm[j] = knots_[ku + 1].m[j] - knots_[ku].m[j];
+    }
   }
-  const Eigen::Vector3f u =
-      (R_sb * (motion.q_map_base.normalized().conjugate() * motion.v_map_m_s)).cast<float>();  // sensor m/s
+  const Eigen::Vector3d u_d = R_sb * (motion.q_map_base.normalized().conjugate() * motion.v_map_m_s);  // sensor m/s
+  const std::array<float, 3> u{static_cast<float>(u_d.x()), static_cast<float>(u_d.y()), static_cast<float>(u_d.z())};
 
   const double inv_h = 1.0 / static_cast<double>(h);
   const std::int64_t t0_from_ta = points.t0_ns - ta;
@@ -197,13 +205,26 @@ DeskewResult ScanDeskew::deskew(const DeskewPoints& points, const DeskewMotion& 
       continue;
     }
     const std::int64_t off = points.t_offset_ns[i];
-    const double x = static_cast<double>(t0_from_ta + off) * inv_h;
-    const std::size_t k = std::min(static_cast<std::size_t>(x), last_interval);
-    const auto f = static_cast<float>(std::clamp(x - static_cast<double>(k), 0.0, 1.0));
+    const double knot_pos = static_cast<double>(t0_from_ta + off) * inv_h;
+    const std::size_t k = std::min(static_cast<std::size_t>(knot_pos), last_interval);
+    const auto f = static_cast<float>(std::clamp(knot_pos - static_cast<double>(k), 0.0, 1.0));
     const auto dt_s = static_cast<float>(static_cast<double>(t0_from_ref + off) * kSecondsPerNs);
-    const Knot& kn = knots_[k];
-    const Eigen::Vector3f p = points.xyz_sensor_m[i];
-    points.xyz_sensor_m[i] = kn.A * p + f * (kn.dA * p) + kn.c + f * kn.dc + dt_s * u;
+    const std::array<float, 12>& m = knots_[k].m;
+    const std::array<float, 12>& dm = knots_[k].dm;
+    Eigen::Vector3f& p = points.xyz_sensor_m[i];
+    const float x = p.x();
+    const float y = p.y();
+    const float z = p.z();
+    const auto row = [&](std::size_t b) {
+      return (m[b] + f * dm[b]) * x + (m[b + 1] + f * dm[b + 1]) * y + (m[b + 2] + f * dm[b + 2]) * z +
+             (m[b + 3] + f * dm[b + 3]);
+    };
+    const float qx = row(0) + dt_s * u[0];
+    const float qy = row(4) + dt_s * u[1];
+    const float qz = row(8) + dt_s * u[2];
+    p.x() = qx;
+    p.y() = qy;
+    p.z() = qz;
   }
   ++counters_.scans_deskewed;
   return DeskewResult::kDeskewed;

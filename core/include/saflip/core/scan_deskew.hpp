@@ -43,6 +43,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -124,11 +125,13 @@ class ScanDeskew {
     std::int64_t t_ns = 0;
     Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();  // bias removed
   };
+  // The sensor-frame transform from a knot's time to t_ref as a row-major 3 x 4 [A | c], with
+  // A = R_sb R_b(t_ref)^T R_b(t_k) R_bs and c = R_sb R_b(t_ref)^T R_b(t_k) t_bs + t_sb, and its
+  // difference to the next knot's: plain floats, so the per-point loop is scalar code the
+  // compiler keeps in registers (Eigen's expression of the same left a call per point).
   struct Knot {
-    Eigen::Matrix3f A;   // R_sb R_b(t_ref)^T R_b(t_k) R_bs
-    Eigen::Matrix3f dA;  // A of the next knot minus this one
-    Eigen::Vector3f c;   // R_sb R_b(t_ref)^T R_b(t_k) t_bs + t_sb
-    Eigen::Vector3f dc;
+    std::array<float, 12> m{};
+    std::array<float, 12> dm{};
   };
 
   [[nodiscard]] const Rate& rate(std::size_t i) const;  // i-th oldest
