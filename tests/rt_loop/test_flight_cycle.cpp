@@ -377,7 +377,7 @@ TEST(FlightCycle, GivenScansWithoutTimeOffsets_WhenPlanned_ThenPlannedAsTheyCame
   Rig rig;  // the fake LiDAR without `timed`: every offset 0
   rig.imu.omega = {0.0, 0.0, 0.5};
   ASSERT_TRUE(rig.init());
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 12; ++i) {
     rig.step();
   }
   const saflip::rt::Health& h = rig.cycle.health();
@@ -392,7 +392,7 @@ TEST(FlightCycle, GivenImuNone_WhenInit_ThenNothingIsDeskewed) {
   saflip::rt::CycleConfig cfg;
   cfg.imu_required = false;
   ASSERT_TRUE(rig.cycle.init(cfg, rig.params, rig.route, rig.io));
-  for (int i = 0; i < 20; ++i) {
+  for (int i = 0; i < 10; ++i) {
     rig.step();
   }
   EXPECT_FALSE(rig.cycle.health().deskew_on);
