@@ -45,3 +45,5 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 target_sources(saflip_bench PRIVATE calib_bench.cpp)
 target_link_libraries(saflip_bench PRIVATE saflip_calib_intrinsics opencv_calib3d)
 set_source_files_properties(calib_bench.cpp PROPERTIES COMPILE_DEFINITIONS SAFLIP_SHARED_DATA="${SAFLIP_SHARED_DATA}")
+# BM_Deskew/<points> and BM_DeskewPerPoint/<points>: scan deskew beside a per-point baseline (issue 11).
+target_sources(saflip_bench PRIVATE deskew_bench.cpp)
