@@ -29,6 +29,7 @@ if(SAFLIP_SANITIZE)
     SOURCE_DIR ${PROJECT_SOURCE_DIR}
     BINARY_DIR ${hil_bin}
     CMAKE_ARGS -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+               -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                -DSAFLIP_SANITIZE=OFF -DSAFLIP_FUZZ=OFF -DSAFLIP_BUILD_BENCH=OFF -DSAFLIP_BUILD_TESTS=ON
                -DSAFLIP_WERROR=${SAFLIP_WERROR} -DSAFLIP_HIL_NESTED=ON -DSAFLIP_SHARED_DATA=${SAFLIP_SHARED_DATA}
     BUILD_COMMAND ${CMAKE_COMMAND} --build ${hil_bin} --target ${SAFLIP_HIL_TARGETS} -j 2
@@ -44,6 +45,9 @@ else()
   set(SAFLIP_HIL_SOCKETCAN_PROBE $<TARGET_FILE:hil_socketcan_probe>)
   set(SAFLIP_HIL_FW $<TARGET_FILE:saflip_fw>)
 endif()
+
+# Other suites that run the simulator for minutes (tests/recon) use the same unsanitized saflip.
+set_property(GLOBAL PROPERTY SAFLIP_UNSANITIZED_CLI ${SAFLIP_HIL_SAFLIP})
 
 set(SAFLIP_HIL_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh)
 # saflip_add_hil_test(NAME <test> SCENARIO <script> [ARGS ...] [MODULES ko ...] [TIMEOUT s]
@@ -92,11 +96,17 @@ saflip_add_hil_test(NAME hil_socketcan_driver SCENARIO ${s}/socketcan_driver.sh 
 # Whole missions (issue 11): the real saflip-fw against `saflip sim serve` (simulated VLP-16 over
 # UDP, the DroneCAN IMU on the vcan, PX4 or ArduPilot at the MAVLink link, the camera), scored from
 # ground truth. Real time (saflip-fw paces itself on CLOCK_MONOTONIC): a trimmed plane_wall, about
-# 45 s of flight, 60-75 s per test; labels hil and hil_mission, so CI can choose.
+# 45 s of flight, 60-75 s per test. Labels hil and hil_mission; all but the IN_CI ones also
+# hil_long, which CI's test preset leaves out: the whole set flies for about 12 minutes, more than
+# CI's budget has, so CI flies plane_wall with PX4 and `ctest --test-dir build/ci -L hil_mission` flies all.
 # saflip_add_hil_mission(NAME <test> AUTOPILOT px4|ardupilot CASE <case> [MISSION name] [TIMEOUT s]
-#                        [SERVE_ARGS ...]); MISSION defaults to plane_wall_short (missions/<name>.yaml).
+#                        [IN_CI] [SERVE_ARGS ...]); MISSION defaults to plane_wall_short (missions/<name>.yaml).
 function(saflip_add_hil_mission)
-  cmake_parse_arguments(ARG "" "NAME;AUTOPILOT;CASE;MISSION;TIMEOUT" "SERVE_ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "IN_CI" "NAME;AUTOPILOT;CASE;MISSION;TIMEOUT" "SERVE_ARGS" ${ARGN})
+  set(labels hil_mission)
+  if(NOT ARG_IN_CI)
+    list(APPEND labels hil_long)
+  endif()
   if(NOT ARG_MISSION)
     set(ARG_MISSION plane_wall_short)
   endif()
@@ -106,9 +116,9 @@ function(saflip_add_hil_mission)
   saflip_add_hil_test(NAME ${ARG_NAME} SCENARIO ${s}/fw_mission.sh
     ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_FW} ${CMAKE_CURRENT_SOURCE_DIR}/missions/${ARG_MISSION}.yaml
          ${ARG_AUTOPILOT} ${CMAKE_CURRENT_SOURCE_DIR}/mission_check.py ${ARG_CASE} ${ARG_SERVE_ARGS}
-    TIMEOUT ${ARG_TIMEOUT} SERIAL LABELS hil_mission)
+    TIMEOUT ${ARG_TIMEOUT} SERIAL LABELS ${labels})
 endfunction()
-saflip_add_hil_mission(NAME hil_mission_plane_wall_px4 AUTOPILOT px4 CASE full)
+saflip_add_hil_mission(NAME hil_mission_plane_wall_px4 AUTOPILOT px4 CASE full IN_CI)
 saflip_add_hil_mission(NAME hil_mission_plane_wall_ardupilot AUTOPILOT ardupilot CASE full)
 # Around a building's corner (126 s of flight): the longest; the lead's call whether CI runs it.
 saflip_add_hil_mission(NAME hil_mission_building_corner_px4 AUTOPILOT px4 CASE full MISSION building_corner_short

@@ -14,13 +14,20 @@ if(NOT SAFLIP_COLMAP OR NOT SAFLIP_CLOUDCOMPARE OR NOT Python3_FOUND)
   return()
 endif()
 set(out ${CMAKE_CURRENT_BINARY_DIR}/out)
+# The flights and reconstructions run the unsanitized saflip when this build is sanitized (the one
+# tests/hil builds for UML): ASan makes rendering several times slower, and the renderer's and the
+# scorer's own unit tests run under the sanitizers anyway.
+get_property(cli GLOBAL PROPERTY SAFLIP_UNSANITIZED_CLI)
+if(NOT cli)
+  set(cli $<TARGET_FILE:saflip_cli>)
+endif()
 set(check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_reconstruction.py)
 foreach(m short_wall short_wall_gamma02)
   add_test(NAME recon.${m}.Fly
-           COMMAND $<TARGET_FILE:saflip_cli> sim run ${CMAKE_CURRENT_SOURCE_DIR}/${m}.yaml --out ${out} --quiet)
+           COMMAND ${cli} sim run ${CMAKE_CURRENT_SOURCE_DIR}/${m}.yaml --out ${out} --quiet)
   set_tests_properties(recon.${m}.Fly PROPERTIES FIXTURES_SETUP recon_${m}_flown LABELS recon TIMEOUT 900)
   add_test(NAME recon.${m}.Reconstruct
-           COMMAND $<TARGET_FILE:saflip_cli> sim reconstruct ${out}/recon_${m} --restart --threads 2)
+           COMMAND ${cli} sim reconstruct ${out}/recon_${m} --restart --threads 2)
   set_tests_properties(recon.${m}.Reconstruct PROPERTIES FIXTURES_REQUIRED recon_${m}_flown
                        FIXTURES_SETUP recon_${m}_built LABELS recon TIMEOUT 1200 RUN_SERIAL TRUE)
 endforeach()
