@@ -3,7 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "saflip/core/frames.hpp"
+
 namespace saflip::core {
+namespace {
+
+bool finite_pose(const ViewPose& p) {
+  return p.p_map_m.allFinite() && std::isfinite(p.yaw_rad);
+}
+
+}  // namespace
 
 const char* to_string(MissionState s) {
   switch (s) {
@@ -59,6 +68,8 @@ const char* to_string(EventReason r) {
       return "return blocked";
     case EventReason::kOperatorAbort:
       return "operator abort";
+    case EventReason::kNonFiniteInput:
+      return "non-finite pose estimate";
   }
   return "unknown";
 }
@@ -70,6 +81,8 @@ bool Mission::init(const MissionRoute& route, const PlannerParams& params) {
   for (std::uint32_t i = 0; ready_ && i < route.count; ++i) {
     ready_ = route.waypoints_map_m[i].allFinite();
   }
+  non_finite_poses_ = 0;
+  non_finite_references_ = 0;
   reset();
   return ready_;
 }
@@ -84,6 +97,11 @@ void Mission::reset() {
   sweep_ = Sweep::kNone;
   directions_ = Signs{0, 0};
   sweep_h_ = 0;
+  rise_steps_ = 0;
+  sweep_targets_ = 0;
+  sweep_target_ = 0;
+  transit_near_ = false;
+  has_finite_pose_ = false;
   horizon_.size = 0;
   out_.state = MissionState::kIdle;
   out_.has_reference = false;
@@ -95,10 +113,12 @@ void Mission::reset() {
 }
 
 bool Mission::start(std::int64_t t_ns, const ViewPose& vehicle) {
-  if (!ready_ || state_ != MissionState::kIdle) {
+  if (!ready_ || state_ != MissionState::kIdle || !finite_pose(vehicle)) {
     return false;
   }
   start_ = vehicle;
+  has_finite_pose_ = true;
+  last_finite_pose_ = vehicle;
   landmark_ = 0;
   new_target();
   transition(MissionState::kTransit, EventReason::kStarted, t_ns);
@@ -135,6 +155,12 @@ void Mission::transition(MissionState to, EventReason reason, std::int64_t t_ns)
 }
 
 void Mission::hold_here(const ViewPose& pose) {
+  if (!finite_pose(pose)) {
+    // Only reachable through a pose never checked: nothing is better than a NaN reference.
+    out_.has_reference = false;
+    out_.reference_count = 0;
+    return;
+  }
   const std::uint32_t n = std::min(params_.view.horizon, kMaxHorizon);
   for (std::uint32_t k = 0; k < n; ++k) {
     out_.references[k] = pose;
@@ -151,6 +177,50 @@ void Mission::enter_hold(const MissionInput& in, EventReason reason) {
   hold_pose_ = in.vehicle;
   transition(MissionState::kHold, reason, in.t_ns);
   hold_here(hold_pose_);
+}
+
+void Mission::refuse_pose(const MissionInput& in) {
+  ++non_finite_poses_;
+  out_.verdict = SafetyVerdict{};
+  switch (state_) {
+    case MissionState::kTransit:
+    case MissionState::kInspect:
+    case MissionState::kReturn:
+      resume_state_ = state_;
+      hold_cause_ = EventReason::kNonFiniteInput;
+      hold_since_ns_ = in.t_ns;
+      transition(MissionState::kHold, EventReason::kNonFiniteInput, in.t_ns);
+      if (has_finite_pose_) {
+        hold_pose_ = last_finite_pose_;
+        hold_here(hold_pose_);
+      } else {
+        out_.has_reference = false;
+        out_.reference_count = 0;
+      }
+      break;
+    case MissionState::kHold:
+    case MissionState::kDone:
+      // Keep holding where the hold began (a finite pose); no probe and no RETURN from a NaN.
+      hold_here(hold_pose_);
+      break;
+    case MissionState::kIdle:
+    case MissionState::kAbort:
+      out_.has_reference = false;
+      out_.reference_count = 0;
+      break;
+  }
+}
+
+void Mission::guard_output() {
+  bool finite = !out_.has_reference || finite_pose(out_.reference);
+  for (std::uint32_t k = 0; finite && out_.has_reference && k < out_.reference_count; ++k) {
+    finite = finite_pose(out_.references[k]);
+  }
+  if (!finite) {
+    ++non_finite_references_;
+    out_.has_reference = false;
+    out_.reference_count = 0;
+  }
 }
 
 void Mission::note_sweep(const Signs& s, std::int64_t t_ns) {
@@ -193,6 +263,7 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   rule.h_direction = directions_.h;
   rule.v_direction = directions_.v;
   rule.sweep_h = sweep_h_;
+  rule.paper = params_.view.rule == StepRule::kPaper;
   return rule;
 }
 
@@ -211,15 +282,108 @@ void Mission::publish_horizon(std::int64_t t_ns) {
   out_.reference_count = horizon_.size;
 }
 
+void Mission::plan_sweeps() {
+  rise_steps_ = 0;
+  sweep_targets_ = 0;
+  sweep_target_ = 0;
+  if (params_.view.rule == StepRule::kPaper || landmark_ < 2 || landmark_ >= route_.count) {
+    return;
+  }
+  const Eigen::Vector3d& a = route_.waypoints_map_m[landmark_ - 2];
+  const Eigen::Vector3d& b = route_.waypoints_map_m[landmark_ - 1];
+  const Eigen::Vector3d& c = route_.waypoints_map_m[landmark_];
+  const double d_hov = horizontal_step_m(params_.view, params_.view.d_view_m);
+  const double d_vov = vertical_step_m(params_.view, params_.view.d_view_m);
+  const double row_m = (b - a).head<2>().norm();
+  const double across_m = (c - b).head<2>().norm();
+  const double rise_m = c.z() - b.z();
+  if (!(row_m > d_hov && std::abs(b.z() - a.z()) <= d_vov && across_m <= d_hov && std::abs(rise_m) > d_vov)) {
+    return;
+  }
+  auto n = static_cast<std::uint32_t>(std::min(std::ceil(std::abs(rise_m) / d_vov), double{kMaxRiseSteps}));
+  if (n % 2 == 0) {
+    ++n;  // odd: the last intermediate sweep ends at b's end, below (or above) c
+  }
+  rise_steps_ = n;
+  sweep_targets_ = 2 * (n - 1);
+  // The view step climbs a whole d_vov: for climbs of |rise|/n (<= d_vov) the leg flies with the
+  // vertical overlap that step gives (>= gamma_V), so every sweep lands on its height.
+  const double spacing_m = std::abs(rise_m) / static_cast<double>(n);
+  leg_view_ = params_.view;
+  leg_view_.gamma_v = 1.0 - spacing_m / (2.0 * std::tan(params_.view.vfov_rad / 2.0) * params_.view.d_view_m);
+}
+
+const ViewParams& Mission::active_view() const {
+  return rise_steps_ > 0 ? leg_view_ : params_.view;
+}
+
+Eigen::Vector3d Mission::target() const {
+  if (sweep_target_ >= sweep_targets_) {
+    return route_.waypoints_map_m[landmark_];
+  }
+  const Eigen::Vector3d& far = route_.waypoints_map_m[landmark_ - 2];
+  const Eigen::Vector3d& near = route_.waypoints_map_m[landmark_ - 1];
+  const Eigen::Vector3d& next = route_.waypoints_map_m[landmark_];
+  const std::uint32_t sweep = sweep_target_ / 2 + 1;  // 1 .. n - 1
+  const bool climb = sweep_target_ % 2 == 0;
+  // Sweep k ends at the far end when k is odd; a climb starts where the sweep before it ended.
+  const std::uint32_t ends_sweep = climb ? sweep - 1 : sweep;
+  const Eigen::Vector3d& end = ends_sweep % 2 == 1 ? far : near;
+  const double z = near.z() + (next.z() - near.z()) * static_cast<double>(sweep) / static_cast<double>(rise_steps_);
+  return Eigen::Vector3d(end.x(), end.y(), z);
+}
+
+bool Mission::plan_far_transit(const MissionInput& in, const NearestSource& surface) {
+  const Eigen::Vector3d& w = route_.waypoints_map_m[0];
+  // W_1's view pose: d_view from W_1 toward where the vehicle started, level with W_1.
+  Eigen::Vector3d away = start_.p_map_m - w;
+  away.z() = 0.0;
+  const double n = away.norm();
+  const Eigen::Vector3d dir = n > kMinSurfaceDistance_m
+                                  ? Eigen::Vector3d(away / n)
+                                  : Eigen::Vector3d(-std::cos(start_.yaw_rad), -std::sin(start_.yaw_rad), 0.0);
+  const Eigen::Vector3d view = w + dir * params_.view.d_view_m;
+  const Eigen::Vector3d& x = in.vehicle.p_map_m;
+  // Climb first: from the ground (or low) the nearest surface is the ground the vehicle took off from.
+  const bool climb = x.z() < view.z() - params_.mission.return_tolerance_m;
+  // The face within reach: one view step (d_insp plus a tangential step) stays inside step_max,
+  // and the surface-relative approach takes over (for good).
+  const double reach_m = params_.view.d_view_m + 0.5 * params_.safety.step_max_m;
+  const ViewStep probe = view_step(surface, in.vehicle, nullptr, rule_toward(w), params_.view);
+  const bool face_in_reach = probe.status == StepStatus::kOk && probe.frame.d_m <= reach_m;
+  // Near the view pose with no surface (a gap in the face, a range limit) the surface decides
+  // too: no surface -> HOLD, as anywhere on the face. A face seen but farther than reach (it has
+  // receded) is approached straight up to the view pose itself.
+  const double to_view_m = (x - view).norm();
+  const bool no_surface_near_view = probe.status != StepStatus::kOk && to_view_m <= reach_m;
+  if (!climb && (face_in_reach || no_surface_near_view || to_view_m <= params_.mission.return_tolerance_m)) {
+    transit_near_ = true;
+    return false;
+  }
+  out_.surface = probe.status;
+  const Eigen::Vector3d target = climb ? Eigen::Vector3d(x.x(), x.y(), view.z()) : view;
+  const Eigen::Vector3d look = w - x;
+  const double yaw = std::hypot(look.x(), look.y()) > kMinSurfaceDistance_m
+                         ? wrap_pi(std::atan2(look.y(), look.x()) - params_.view.camera_yaw_rad)
+                         : in.vehicle.yaw_rad;
+  plan_straight(in.vehicle, target, yaw);
+  return true;
+}
+
 Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const NearestSource& surface) {
+  if (state_ == MissionState::kTransit && !transit_near_ && plan_far_transit(in, surface)) {
+    return Attempt{true, EventReason::kNoSurface};
+  }
   SignRule rule;
   // The first step is also the horizon's first: it is planned once and the horizon extended.
   ViewStep& first = horizon_.steps[0];
-  // Each pass either breaks or advances the landmark, so the loop ends within count + 1 passes.
-  for (std::uint32_t pass = 0; pass <= route_.count; ++pass) {
-    rule = rule_toward(route_.waypoints_map_m[landmark_]);
-    rule.max_landmark_depth_m = params_.view.d_view_m;
-    first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
+  // Each pass either breaks or advances the target, so the loop ends within the landmarks and
+  // their intermediate sweep targets + 1 passes.
+  const std::uint32_t passes = route_.count * (2 * kMaxRiseSteps + 1) + 1;
+  for (std::uint32_t pass = 0; pass < passes; ++pass) {
+    rule = rule_toward(target());
+    rule.max_landmark_depth_m = rule.paper ? 0.0 : params_.view.d_view_m;
+    first = view_step(surface, in.vehicle, nullptr, rule, active_view());
     out_.surface = first.status;
     if (first.status != StepStatus::kOk) {
       horizon_.size = 0;
@@ -228,8 +392,12 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
     if (!first.decision.reached) {
       break;
     }
-    ++landmark_;
     new_target();
+    if (sweep_target_ < sweep_targets_) {
+      ++sweep_target_;
+      continue;
+    }
+    ++landmark_;
     if (state_ == MissionState::kTransit) {
       transition(MissionState::kInspect, EventReason::kFirstLandmarkReached, in.t_ns);
     } else {
@@ -242,10 +410,11 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
       transition(MissionState::kReturn, EventReason::kAllLandmarksReached, in.t_ns);
       return Attempt{true, EventReason::kNoSurface};
     }
+    plan_sweeps();
   }
   horizon_.size = 1;
   horizon_.status = StepStatus::kOk;
-  extend_horizon(surface, rule, params_.view, horizon_);
+  extend_horizon(surface, rule, active_view(), horizon_);
   publish_horizon(in.t_ns);
   return Attempt{true, EventReason::kNoSurface};
 }
@@ -308,6 +477,15 @@ const MissionOutput& Mission::update(const MissionInput& in, const NearestSource
   out_.stale = check_staleness(in.t_ns, in.sensors, params_.safety);
   out_.verdict = SafetyVerdict{};
   out_.surface = StepStatus::kOk;
+  if (!finite_pose(in.vehicle)) {
+    refuse_pose(in);
+    out_.state = state_;
+    out_.landmark = landmark_;
+    guard_output();
+    return out_;
+  }
+  has_finite_pose_ = true;
+  last_finite_pose_ = in.vehicle;
   switch (state_) {
     case MissionState::kIdle:
     case MissionState::kAbort:
@@ -372,6 +550,7 @@ const MissionOutput& Mission::update(const MissionInput& in, const NearestSource
   }
   out_.state = state_;
   out_.landmark = landmark_;
+  guard_output();
   return out_;
 }
 

@@ -60,8 +60,14 @@ ParamsCheck check(const PlannerParams& p) {
   if (!finite_positive(s.clearance_min_m) || !finite_positive(s.step_max_m) || s.lidar_max_age_ns <= 0 ||
       s.imu_max_age_ns <= 0 || s.pose_max_age_ns <= 0 || s.hold_timeout_ns <= 0 ||
       !(s.geofence.z_min_m < s.geofence.z_max_m) || s.geofence.vertex_count > Geofence::kMaxVertices ||
-      (s.geofence.vertex_count > 0 && s.geofence.vertex_count < 3)) {
+      (s.geofence.vertex_count > 0 && s.geofence.vertex_count < 3) || !std::isfinite(s.geofence.z_min_m) ||
+      !std::isfinite(s.geofence.z_max_m)) {
     return ParamsCheck::kBadSafety;
+  }
+  for (std::uint32_t i = 0; i < s.geofence.vertex_count; ++i) {
+    if (!s.geofence.vertices_map_m[i].allFinite()) {
+      return ParamsCheck::kBadSafety;
+    }
   }
   if (!std::isfinite(v.d_view_m) || !(v.d_view_m > s.clearance_min_m)) {
     return ParamsCheck::kBadViewDistance;
@@ -82,7 +88,9 @@ ParamsCheck check(const PlannerParams& p) {
   const FilterParams& f = p.filter;
   if (!(f.margin_rad >= 0.0) || !(v.hfov_rad / 2.0 + f.margin_rad < pi / 2.0) ||
       !(v.vfov_rad / 2.0 + f.margin_rad < pi / 2.0) || !(f.range_min_m >= 0.0) || !(f.range_min_m < f.range_max_m) ||
-      !std::isfinite(f.range_max_m) || !(f.ground_band_m >= 0.0) || !std::isfinite(f.ground_band_m)) {
+      !std::isfinite(f.range_max_m) || !(f.ground_band_m >= 0.0) || !std::isfinite(f.ground_band_m) ||
+      !(f.floor_slope_max_rad >= 0.0 && f.floor_slope_max_rad < pi / 2.0) || !(f.floor_min_below_m >= 0.0) ||
+      !std::isfinite(f.floor_min_below_m)) {
     return ParamsCheck::kBadFilter;
   }
   const MissionParams& m = p.mission;
@@ -105,11 +113,13 @@ const char* to_string(ParamsCheck c) {
     case ParamsCheck::kBadHorizon:
       return "horizon N must lie in 1..64";
     case ParamsCheck::kBadFilter:
-      return "filter: margin >= 0, half-angles + margin < 90 deg, 0 <= range_min < range_max, ground band >= 0";
+      return "filter: margin >= 0, half-angles + margin < 90 deg, 0 <= range_min < range_max, ground band >= 0, floor "
+             "slope in [0, 90) deg, floor depth >= 0";
     case ParamsCheck::kBadMission:
       return "mission: locality radius >= 0, return tolerance > 0";
     case ParamsCheck::kBadSafety:
-      return "safety: clearance, step_max, ages and hold timeout > 0; z_min < z_max; geofence 0 or 3..32 vertices";
+      return "safety: clearance, step_max, ages and hold timeout > 0; finite z_min < z_max; geofence 0 or 3..32 finite "
+             "vertices";
   }
   return "unknown";
 }

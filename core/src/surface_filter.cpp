@@ -87,6 +87,44 @@ void filter_block(Block& b, std::uint32_t n, const BlockConstants& k, bool avx2)
   filter_block_generic(b, n, k);
 }
 
+// Floor rejection (DESIGN 4.3): the organised scan gives the surface's slope along a column for
+// the price of two neighbour reads. A column of a spinning LiDAR sweeps a (nearly) vertical plane,
+// which cuts a face of angle theta in a line at least theta steep, and a floor or berm in a line
+// about as flat as the floor: so the line through the rings `stride` below and above a point tells
+// a floor from a face of any angle the family has (55-80 deg), whatever the azimuth.
+constexpr std::uint32_t kRingsPerStride = 16;  // stride 1 for a VLP-16, 8 for a 128-ring Ouster
+
+struct FloorTest {
+  bool on = false;
+  float tan2_slope = 0.0F;  // tan^2 of the steepest slope that is still floor
+  float below_m = 0.0F;     // only points at least this far below the vehicle are tested
+  std::uint32_t stride = 1;
+  Eigen::Vector3f x = Eigen::Vector3f::Zero();  // vehicle, sensor frame
+  Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+};
+
+// True when the point at ring r of a column lies below the vehicle on a surface flatter than the
+// floor slope. A neighbour without a return (NaN) is replaced by the point itself (one-sided); with
+// neither, or a degenerate line, the point is not floor. O(1), no allocation.
+bool is_floor(const Eigen::Vector3f* column, std::uint32_t rings, std::uint32_t r, const FloorTest& f) {
+  const Eigen::Vector3f& p = column[r];
+  if (!((p - f.x).dot(f.up) < -f.below_m)) {
+    return false;
+  }
+  const Eigen::Vector3f* lo = &column[r >= f.stride ? r - f.stride : 0U];
+  const Eigen::Vector3f* hi = &column[r + f.stride < rings ? r + f.stride : rings - 1U];
+  if (!lo->allFinite()) {
+    lo = &p;
+  }
+  if (!hi->allFinite()) {
+    hi = &p;
+  }
+  const Eigen::Vector3f line = *hi - *lo;
+  const float rise = line.dot(f.up);
+  const float run2 = line.squaredNorm() - rise * rise;
+  return run2 > 1e-6F && rise * rise < f.tan2_slope * run2;
+}
+
 }  // namespace
 
 SurfaceFilter SurfaceFilter::from(const FilterParams& f, const ViewParams& v) {
@@ -115,7 +153,7 @@ bool ScanProcessor::init(std::uint32_t max_points) {
   }
   capacity_ = max_points;
   avx2_ = cpu_has_avx2();
-  size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = 0;
+  size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = non_finite_ = 0;
   return true;
 }
 
@@ -123,8 +161,10 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
                             const Transform& T_map_sensor, const ViewPose& vehicle, const ViewParams& view,
                             const FilterParams& filter) {
   const std::uint64_t n = static_cast<std::uint64_t>(rings) * columns;
-  if (capacity_ == 0 || n == 0 || n > capacity_ || points_sensor.size() != n) {
-    size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = 0;
+  const bool pose_finite = T_map_sensor.matrix().allFinite() && vehicle.p_map_m.allFinite() &&
+                           std::isfinite(vehicle.yaw_rad) && std::isfinite(view.camera_yaw_rad);
+  if (capacity_ == 0 || n == 0 || n > capacity_ || points_sensor.size() != n || !pose_finite) {
+    size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = floor_ = 0;
     ++refused_;
     return false;
   }
@@ -147,6 +187,15 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
     k.up[i] = up_sensor(i);
   }
   k.f = SurfaceFilter::from(filter, view);
+
+  FloorTest floor;
+  floor.on = filter.mode == FilterMode::kCone && filter.floor_slope_max_rad > 0.0;
+  floor.tan2_slope = static_cast<float>(std::tan(filter.floor_slope_max_rad) * std::tan(filter.floor_slope_max_rad));
+  floor.below_m = static_cast<float>(filter.floor_min_below_m);
+  floor.stride = std::max(1U, rings / kRingsPerStride);
+  floor.x = x_sensor;
+  floor.up = up_sensor;
+  std::uint32_t floor_points = 0;
 
   Block b{};  // zeroed once per scan (1.3 KB), so lanes past a short block's end are defined too
   std::uint32_t finite = 0;
@@ -179,9 +228,19 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
           dst[i] = Eigen::Vector3f::Constant(std::bit_cast<float>(kNanBits));
         }
       }
+      block_kept = 0;
       for (std::uint32_t i = 0; i < m; ++i) {
-        const std::uint32_t keep_bits = b.keep[i];
+        if (floor.on && (b.keep[i] & 1U) != 0U && is_floor(src, rings, r0 + i, floor)) {
+          b.keep[i] = 0U;
+          ++floor_points;
+        }
         const Eigen::Vector3f p = R * src[r0 + i] + t;
+        // A finite sensor point can still overflow in map (a corrupt 1e38 return with the filter
+        // off): it is dropped here and counted, so no non-finite point reaches the surface set.
+        const std::uint32_t overflowed = (b.keep[i] & 1U) & static_cast<std::uint32_t>(!p.allFinite());
+        non_finite_ += overflowed;
+        const std::uint32_t keep_bits = b.keep[i] & (0U - (1U - overflowed));
+        block_kept += keep_bits & 1U;
         const auto select = [keep_bits](float v) {
           return std::bit_cast<float>((std::bit_cast<std::uint32_t>(v) & keep_bits) | (kNanBits & ~keep_bits));
         };
@@ -196,6 +255,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   size_ = out_columns * rings;
   finite_ = finite;
   kept_ = kept;
+  floor_ = floor_points;
   return true;
 }
 

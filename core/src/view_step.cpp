@@ -107,6 +107,16 @@ StepStatus surface_frame(const NearestSource& surface, const Eigen::Vector3d& x_
   return StepStatus::kOk;
 }
 
+StepStatus surface_frame_paper(const NearestSource& surface, const Eigen::Vector3d& x_map_m,
+                               const Eigen::Vector3d& fallback_nu_y, SurfaceFrame& out) {
+  const StepStatus status = surface_frame(surface, x_map_m, fallback_nu_y, out);
+  if (status == StepStatus::kOk && !out.nu_y_kept) {
+    out.nu_y = kUp.cross(out.nu_x);
+    out.nu_z = out.nu_x.cross(out.nu_y);
+  }
+  return status;
+}
+
 double horizontal_step_m(const ViewParams& p, double d_m) {
   return 2.0 * std::tan(p.hfov_rad / 2.0) * d_m * (1.0 - p.gamma_h);
 }
@@ -123,6 +133,24 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
     return out;
   }
   const Eigen::Vector3d to_target = rule.target_map_m - x_map_m;
+  if (rule.paper) {
+    out.offset_h_m = frame.nu_y.dot(to_target);
+    out.offset_v_m = frame.nu_z.dot(to_target);
+    const double abs_h = std::abs(out.offset_h_m);
+    const double abs_v = std::abs(out.offset_v_m);
+    if (abs_h > d_hov_m / 2.0) {
+      out.signs = Signs{sign_of(out.offset_h_m), 0};
+    } else if (abs_v > d_vov_m / 2.0) {
+      out.signs = Signs{0, sign_of(out.offset_v_m)};
+    } else {
+      out.signs = Signs{0, 0};
+    }
+    const bool by_default = !(rule.locality_radius_m > 0.0);
+    const double radius_h = by_default ? d_hov_m / 2.0 : rule.locality_radius_m;
+    const double radius_v = by_default ? d_vov_m / 2.0 : rule.locality_radius_m;
+    out.reached = (abs_h <= radius_h && abs_v <= radius_v) || (out.signs.h == 0 && out.signs.v == 0);
+    return out;
+  }
   out.offset_h_m = (frame.has_face_left ? frame.face_left : frame.nu_y).dot(to_target);
   // On a face leaning back (a 70 deg bench face) nu_z leans into the rock, so nu_z.(W - x) also
   // counts part of the landmark's depth: a face receded 8 m moved the row 2.7 m up, and the bench
@@ -152,8 +180,11 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
   out.reached = (abs_h <= radius_h && abs_v <= radius_v) || (out.signs.h == 0 && out.signs.v == 0);
   const double depth_m = frame.nu_x.dot(to_target) - frame.d_m;
   if (rule.max_landmark_depth_m > 0.0 && depth_m > rule.max_landmark_depth_m) {
-    const bool at_the_corner_line = std::abs(out.offset_h_m) <= d_hov_m / 2.0 && rule.sweep_h != 0;
-    out.signs = Signs{at_the_corner_line ? clamp_sign(rule.sweep_h) : (out.offset_h_m < 0.0 ? -1 : 1), 0};
+    // Round a corner the nearest point's own frame says which way the face turns; a face span's
+    // direction averages the two faces and sent the vehicle back from the corner line.
+    const double h_nn = frame.nu_y.dot(to_target);
+    const bool at_the_corner_line = std::abs(h_nn) <= d_hov_m / 2.0 && rule.sweep_h != 0;
+    out.signs = Signs{at_the_corner_line ? clamp_sign(rule.sweep_h) : (h_nn < 0.0 ? -1 : 1), 0};
     out.reached = false;
   }
   return out;
@@ -166,14 +197,16 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
   const double camera_yaw = start.yaw_rad + params.camera_yaw_rad;
   const Eigen::Vector3d fallback =
       prev_nu_y != nullptr ? *prev_nu_y : Eigen::Vector3d(-std::sin(camera_yaw), std::cos(camera_yaw), 0.0);
-  step.status = surface_frame(surface, start.p_map_m, fallback, step.frame);
+  const bool paper = params.rule == StepRule::kPaper;
+  step.status = paper ? surface_frame_paper(surface, start.p_map_m, fallback, step.frame)
+                      : surface_frame(surface, start.p_map_m, fallback, step.frame);
   if (step.status != StepStatus::kOk) {
     step.ref = start;
     return step;
   }
-  if (params.face_span_m > 0.0 && !step.frame.nu_y_kept) {
-    const Eigen::Vector2d n =
-        span_normal(surface, start.p_map_m, step.frame.p_nn_map_m - start.p_map_m, params.face_span_m);
+  const double face_span_m = paper ? 0.0 : params.face_span_m;
+  if (face_span_m > 0.0 && !step.frame.nu_y_kept) {
+    const Eigen::Vector2d n = span_normal(surface, start.p_map_m, step.frame.p_nn_map_m - start.p_map_m, face_span_m);
     step.frame.face_left = Eigen::Vector3d(-n.y(), n.x(), 0.0).normalized();
     step.frame.has_face_left = true;
   }
@@ -195,11 +228,11 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     const Eigen::Vector3d v = p_ref - step.ref.p_map_m;
     const double n = v.norm();
     step.d_ref_m = n;
-    if (params.distance_at_ref && n > kMinSurfaceDistance_m) {
+    if (params.distance_at_ref && !paper && n > kMinSurfaceDistance_m) {
       step.ref.p_map_m = p_ref - v * (params.d_view_m / n);
     }
     if (n > kMinSurfaceDistance_m && std::hypot(v.x(), v.y()) >= kDegenerateCross * n) {
-      const Eigen::Vector2d toward = span_normal(surface, step.ref.p_map_m, v, params.face_span_m);
+      const Eigen::Vector2d toward = span_normal(surface, step.ref.p_map_m, v, face_span_m);
       step.ref.yaw_rad = wrap_pi(std::atan2(toward.y(), toward.x()) - params.camera_yaw_rad);
       step.yaw_kept = false;
     }

@@ -36,8 +36,13 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
   EXPECT_DOUBLE_EQ(p.view.gamma_h, 0.8);
   EXPECT_DOUBLE_EQ(p.view.gamma_v, 0.8);
   EXPECT_EQ(p.view.horizon, 5U);
-  EXPECT_DOUBLE_EQ(p.view.face_span_m, 0.0);  // the paper's nearest-point yaw and offsets
-  EXPECT_FALSE(p.view.distance_at_ref);
+  // saflip's defaults, which work on every site: yaw and offsets over a face span of d_view, each
+  // view pose at d_view from its own nearest point, floors below the vehicle rejected.
+  EXPECT_DOUBLE_EQ(p.view.face_span_m, 20.0);
+  EXPECT_TRUE(p.view.distance_at_ref);
+  EXPECT_EQ(p.view.rule, core::StepRule::kSaflip);
+  EXPECT_NEAR(p.filter.floor_slope_max_rad, 30 * kDeg, 1e-12);
+  EXPECT_DOUBLE_EQ(p.filter.floor_min_below_m, 1.0);
   EXPECT_DOUBLE_EQ(p.safety.clearance_min_m, 5.0);
   EXPECT_EQ(p.filter.mode, core::FilterMode::kCone);
 }
@@ -45,8 +50,9 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
 TEST(PlannerConfig, GivenEveryKey_WhenLoading_ThenEachValueArrivesInCoreUnits) {
   const std::string text = R"(version: 1
 planner: {d_view_m: 15, hfov_deg: 60, vfov_deg: 40, gamma_h: 0.7, gamma_v: 0.6, horizon: 20, camera_yaw_deg: -90,
-          face_span_m: 12, distance_at_ref: true}
-filter: {mode: none, margin_deg: 2, range_min_m: 1, range_max_m: 80, ground_band_m: 8}
+          face_span_m: 12, distance_at_ref: false, rule: paper}
+filter: {mode: none, margin_deg: 2, range_min_m: 1, range_max_m: 80, ground_band_m: 8, floor_slope_deg: 25,
+         floor_min_below_m: 2}
 mission: {locality_radius_m: 1.5, return_tolerance_m: 0.25, on_no_surface: return}
 safety: {clearance_min_m: 4, step_max_m: 12, lidar_max_age_s: 0.25, imu_max_age_s: 0.05, pose_max_age_s: 0.2, hold_timeout_s: 30}
 geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
@@ -61,7 +67,10 @@ geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
   EXPECT_EQ(p.view.horizon, 20U);
   EXPECT_NEAR(p.view.camera_yaw_rad, -90 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.view.face_span_m, 12.0);
-  EXPECT_TRUE(p.view.distance_at_ref);
+  EXPECT_FALSE(p.view.distance_at_ref);
+  EXPECT_EQ(p.view.rule, core::StepRule::kPaper);
+  EXPECT_NEAR(p.filter.floor_slope_max_rad, 25 * kDeg, 1e-12);
+  EXPECT_DOUBLE_EQ(p.filter.floor_min_below_m, 2.0);
   EXPECT_EQ(p.filter.mode, core::FilterMode::kNone);
   EXPECT_NEAR(p.filter.margin_rad, 2 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.filter.range_min_m, 1.0);
@@ -80,6 +89,15 @@ geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
   EXPECT_EQ(p.safety.geofence.vertices_map_m[1], Eigen::Vector2d(100, 0));
   EXPECT_DOUBLE_EQ(p.safety.geofence.z_min_m, -20.0);
   EXPECT_DOUBLE_EQ(p.safety.geofence.z_max_m, 60.0);
+}
+
+TEST(PlannerConfig, GivenADViewWithoutAFaceSpan_WhenLoading_ThenTheSpanFollowsTheViewingDistance) {
+  core::PlannerParams p;
+  ASSERT_EQ(params_error("version: 1\nplanner: {d_view_m: 12}\nsafety: {clearance_min_m: 4}\n", &p), "");
+  EXPECT_DOUBLE_EQ(p.view.face_span_m, 12.0);
+  ASSERT_EQ(params_error("version: 1\nplanner: {d_view_m: 12, face_span_m: 0}\nsafety: {clearance_min_m: 4}\n", &p),
+            "");
+  EXPECT_DOUBLE_EQ(p.view.face_span_m, 0.0);
 }
 
 struct BadCase {
@@ -116,6 +134,10 @@ INSTANTIATE_TEST_SUITE_P(
                 {"'planner.distance_at_ref'", "true or false", "'yes'"}},
         BadCase{
             "negative face span", "version: 1\nplanner: {face_span_m: -1}\n", {"'planner.face_span_m'", "[0, 1000]"}},
+        BadCase{"unknown rule", "version: 1\nplanner: {rule: flip}\n", {"'planner.rule'", "saflip, paper", "'flip'"}},
+        BadCase{"floor slope 90",
+                "version: 1\nfilter: {floor_slope_deg: 90}\n",
+                {"'filter.floor_slope_deg'", "[0, 90)", "got 90"}},
         BadCase{"list for a number", "version: 1\nplanner: {d_view_m: [1, 2]}\n", {"'planner.d_view_m'", "a list"}},
         BadCase{"gamma = 1", "version: 1\nplanner: {gamma_v: 1.0}\n", {"'planner.gamma_v'", "(0, 1)", "got 1.0"}},
         BadCase{"gamma = 0", "version: 1\nplanner: {gamma_h: 0}\n", {"'planner.gamma_h'", "(0, 1)"}},

@@ -19,6 +19,14 @@ using Eigen::Vector3d;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// DESIGN 4.1 as written: saflip's refinements (face span, distance at the reference) off.
+core::ViewParams equations() {
+  core::ViewParams p{};
+  p.face_span_m = 0.0;
+  p.distance_at_ref = false;
+  return p;
+}
+
 // Counts the questions asked, to show the horizon asks two per step of one unchanged index.
 class CountingSource final : public core::NearestSource {
  public:
@@ -42,7 +50,7 @@ const test::IndexedScene& long_wall() {
 class HorizonLength : public ::testing::TestWithParam<std::uint32_t> {};
 
 TEST_P(HorizonLength, GivenPlaneWall_WhenPlanningN_ThenNStepsEachFromThePreviousReferenceSatisfyingTheEquations) {
-  ViewParams p;
+  ViewParams p = equations();
   p.horizon = GetParam();
   const ViewPose start{Vector3d(-5.0, 0.0, 0.0), 0.0};  // 25 m from the wall
   CountingSource counting(long_wall().source());
@@ -80,7 +88,7 @@ TEST(Horizon, GivenExternalCorner_WhenSweepingPastIt_ThenTheHorizonTurnsTheCorne
   // seen from -y. The vehicle starts 20 m in front of face A and sweeps toward the corner.
   const test::IndexedScene corner(test::join(test::plane_x(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.25F),
                                              test::plane_y(0.0F, 0.0F, 320.0F, -10.0F, 10.0F, 0.25F)));
-  ViewParams p;
+  ViewParams p = equations();
   p.horizon = 50;
   const ViewPose start{Vector3d(-20.0, 30.0, 0.0), 0.0};
   Horizon h;
@@ -112,13 +120,13 @@ TEST(Horizon, GivenExternalCorner_WhenSweepingPastIt_ThenTheHorizonTurnsTheCorne
 TEST(Horizon, GivenNoSurface_WhenPlanning_ThenEmptyHorizonSaysNoSurface) {
   const test::IndexedScene s(test::no_return());
   Horizon h;
-  EXPECT_EQ(core::plan_horizon(s.source(), ViewPose{}, SignRule::fixed_signs(1, 0), ViewParams{}, h),
+  EXPECT_EQ(core::plan_horizon(s.source(), ViewPose{}, SignRule::fixed_signs(1, 0), equations(), h),
             StepStatus::kNoSurface);
   EXPECT_EQ(h.size, 0U);
 }
 
 TEST(Horizon, GivenLandmarkRule_WhenTheHorizonReachesTheLandmark_ThenLaterStepsHoldTangentially) {
-  ViewParams p;
+  ViewParams p = equations();
   p.horizon = 10;
   const Vector3d landmark(20.0, 12.0, 0.0);
   Horizon h;
@@ -143,7 +151,7 @@ namespace saflip {
 namespace {
 
 TEST(Horizon, GivenAPlannedFirstStep_WhenExtending_ThenTheSameHorizonAsPlanningAllAtOnce) {
-  core::ViewParams p;
+  core::ViewParams p = equations();
   p.horizon = 7;
   const core::ViewPose start{Eigen::Vector3d(-5.0, 0.0, 0.0), 0.0};
   const auto rule = core::SignRule::fixed_signs(1, 1);

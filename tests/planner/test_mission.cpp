@@ -60,7 +60,9 @@ TEST(Mission,
   EXPECT_EQ(f.events.back().reason, EventReason::kReturnComplete);
   EXPECT_EQ(test::count_events(f, EventReason::kFirstLandmarkReached), 1);
   EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);
-  EXPECT_EQ(test::count_events(f, EventReason::kVerticalSwitch, MissionState::kInspect), 1);
+  // Between the rows (10 m apart, d_vov = 3.3 m at d_view) the rise is split into 5 steps of 2 m:
+  // 4 intermediate sweeps, so 5 vertical switches (DESIGN 4.4, the boustrophedon).
+  EXPECT_EQ(test::count_events(f, EventReason::kVerticalSwitch, MissionState::kInspect), 5);
   EXPECT_EQ(test::count_events(f, EventReason::kAllLandmarksReached), 1);
   EXPECT_EQ(test::count_events(f, EventReason::kNoSurface), 0);
   EXPECT_EQ(test::count_events(f, EventReason::kSafetyVeto), 0);
@@ -95,6 +97,45 @@ TEST(Mission,
   EXPECT_LE((f.path.back().p_map_m - start.p_map_m).norm(), PlannerParams{}.mission.return_tolerance_m);
 }
 
+TEST(Mission, GivenTwoRowsFarApart_WhenFlown_ThenSweepsBackAndForthOneVerticalStepApartOverTheRowsExtent) {
+  const test::Scene wall = test::plane_x(20.0F, -30.0F, 60.0F, -30.0F, 12.0F, 0.5F);
+  const MissionRoute r = route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -17), Vector3d(20, 0, -17)});
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, r, wall);
+  const test::Flight f = test::fly(*planner, wall, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
+  ASSERT_EQ(f.final_state, MissionState::kDone);
+  EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);  // the intermediate sweeps are not landmarks
+  // The heights at which the vehicle swept horizontally (a step with s_h != 0), in order.
+  std::vector<double> sweep_z;
+  double y_min = 1e9;
+  double y_max = -1e9;
+  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
+    const ViewPose& a = f.path[k];
+    const ViewPose& b = f.path[k + 1];
+    if (f.outputs[k].state != MissionState::kInspect || std::abs(b.p_map_m.y() - a.p_map_m.y()) < 1.0) {
+      continue;
+    }
+    y_min = std::min(y_min, b.p_map_m.y());
+    y_max = std::max(y_max, b.p_map_m.y());
+    if (sweep_z.empty() || std::abs(b.p_map_m.z() - sweep_z.back()) > 0.5) {
+      sweep_z.push_back(b.p_map_m.z());
+    }
+  }
+  // 17 m in steps of at most d_vov = 3.31 m: n = 7 (odd), 6 intermediate sweeps, 8 in all.
+  const double d_vov = 2.0 * std::tan(45.0 * kDeg / 2.0) * 20.0 * 0.2;
+  ASSERT_EQ(sweep_z.size(), 8U);
+  for (std::size_t k = 1; k < sweep_z.size(); ++k) {
+    EXPECT_NEAR(sweep_z[k - 1] - sweep_z[k], 17.0 / 7.0, 0.3) << k;
+    EXPECT_LE(sweep_z[k - 1] - sweep_z[k], d_vov) << k;
+  }
+  // Every sweep spans the rows' extent, the landmarks bounding it (within a horizontal step).
+  const double d_hov = 2.0 * std::tan(69.4 * kDeg / 2.0) * 20.0 * 0.2;
+  EXPECT_LE(y_min, 0.0 + d_hov);
+  EXPECT_GE(y_max, 40.0 - d_hov);
+  EXPECT_GE(y_min, 0.0 - d_hov);
+  EXPECT_LE(y_max, 40.0 + d_hov);
+}
+
 TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {
   // Landmarks drawn on x = 20 (old model); the face is now at x = 30.
   const test::Scene wall = test::plane_x(30.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);
@@ -119,6 +160,15 @@ TEST(Mission, GivenExternalCorner_WhenTheSecondLandmarkIsOnTheOtherFace_ThenTheV
   // Rock fills x >= 0, y >= 0; face A x = 0, face B y = 0.
   const test::Scene corner = test::join(test::plane_x(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F),
                                         test::plane_y(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F));
+  // Without a face span and with a narrow one (below: the defaults, a 20 m span).
+  for (const double span_m : {0.0, 8.0}) {
+    PlannerParams pp;
+    pp.view.face_span_m = span_m;
+    auto pl = std::make_unique<Planner>();
+    init(*pl, pp, route({Vector3d(0, 20, 0), Vector3d(30, 0, 0)}), corner);
+    EXPECT_EQ(test::fly(*pl, corner, ViewPose{Vector3d(-20, 30, 0), 0.0}, 200).final_state, MissionState::kDone)
+        << span_m;
+  }
   auto planner = std::make_unique<Planner>();
   init(*planner, PlannerParams{}, route({Vector3d(0, 20, 0), Vector3d(30, 0, 0)}), corner);
   const test::Flight f = test::fly(*planner, corner, ViewPose{Vector3d(-20, 30, 0), 0.0}, 200);

@@ -12,8 +12,8 @@ namespace {
 using core::MissionState;
 using Eigen::Vector3d;
 
-// `rough_rock`: the face span and the view pose held at d_view (the demo mission's settings),
-// which add nearest-point queries to every step.
+// `rough_rock`: the defaults - face span, view pose held at d_view, floor rejection - which add
+// nearest-point queries to every step and neighbour reads to the filter; otherwise the paper's rule.
 void expect_cycles_allocation_free(bool rough_rock) {
   const test::SyntheticScanConfig cfg = test::layout_for_points(28'800);
   const std::vector<Eigen::Vector3f> scan_pts = test::make_lidar_scan(cfg);  // wall at x = 7 m
@@ -21,9 +21,13 @@ void expect_cycles_allocation_free(bool rough_rock) {
   params.view.d_view_m = 4.0;  // the synthetic wall is 7 m away
   params.safety.clearance_min_m = 1.5;
   params.view.horizon = 20;
+  // The defaults: face span, distance at the reference and floor rejection on; without them, the
+  // paper's step (and no floor rejection) - both paths under the guard.
   if (rough_rock) {
     params.view.face_span_m = 3.0;
-    params.view.distance_at_ref = true;
+  } else {
+    params.view.rule = core::StepRule::kPaper;
+    params.filter.floor_slope_max_rad = 0.0;
   }
   core::MissionRoute route;
   route.add(Vector3d(7, 3, 0));
@@ -57,14 +61,19 @@ void expect_cycles_allocation_free(bool rough_rock) {
   EXPECT_EQ(planner->mission().events().size(), 2U);  // stale sensor, resumed
   EXPECT_GT(planner->scan().kept_points(), 0U);
   EXPECT_LT(planner->scan().kept_points(), planner->scan().finite_points());
+  if (rough_rock) {
+    EXPECT_GT(planner->scan().floor_points(), 0U);  // the synthetic scan's ground, tested under the guard
+  }
   EXPECT_EQ(planner->mission().horizon().size, 20U);
 }
 
-TEST(PlannerAlloc, GivenInitialisedPlanner_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
+TEST(PlannerAlloc, GivenThePapersRule_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
   expect_cycles_allocation_free(false);
 }
 
-TEST(PlannerAlloc, GivenFaceSpanAndDistanceAtRef_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
+TEST(
+    PlannerAlloc,
+    GivenTheDefaultsFaceSpanDistanceAtRefAndFloorRejection_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
   expect_cycles_allocation_free(true);
 }
 

@@ -207,6 +207,7 @@ TEST(DistanceAtRef, GivenAFaceSetBackAboveALedge_WhenSwitchingUp_ThenTheViewPose
   const test::IndexedScene ledge(test::join(test::plane_y(20.0F, -30.0F, 30.0F, -15.0F, -5.0F, 0.05F),
                                             test::plane_y(24.0F, -30.0F, 30.0F, -5.0F, 15.0F, 0.05F)));
   ViewParams p;
+  p.distance_at_ref = false;
   const ViewPose start{Vector3d(0.0, 0.0, 0.0), 90.0 * kDeg};
   const ViewStep paper = core::view_step(ledge.source(), start, nullptr, SignRule::fixed_signs(0, 1), p);
   const Vector3d p_paper = test::brute_nearest(ledge.scene(), paper.ref.p_map_m);

@@ -210,5 +210,60 @@ TEST(ScanProcessor, GivenScanLargerThanCapacityOrWrongLayout_WhenProcessing_Then
   EXPECT_FALSE(ScanProcessor{}.init(0));
 }
 
+// Floor rejection (issue 14 section 1): from 3 m above the bench floor the cone holds the floor
+// from about 6 m out, far nearer than the face 20 m away.
+TEST(SurfaceFilter, GivenVehicleLowOverTheBenchFloor_WhenFloorRejectionIsOn_ThenTheFloorIsDroppedAndTheFaceIsNearest) {
+  const test::Scene s = bench();
+  const ViewPose vehicle{Vector3d(0, 0, 3), 0.0};
+  for (const bool on : {false, true}) {
+    FilterParams f;
+    if (!on) {
+      f.floor_slope_max_rad = 0.0;
+    }
+    Processed p;
+    process(p, s, vehicle, f);
+    const core::OrganisedSource src(p.index, p.scan.surface_map());
+    const core::ViewStep step = core::view_step(src, vehicle, nullptr, core::SignRule::fixed_signs(1, 0), ViewParams{});
+    ASSERT_EQ(step.status, core::StepStatus::kOk);
+    if (on) {
+      EXPECT_GT(p.scan.floor_points(), 100U);
+      EXPECT_NEAR(step.frame.p_nn_map_m.x(), 20.0, 1e-6);  // on the face
+      EXPECT_NEAR(step.frame.d_m, 20.0, 1e-6);
+      for (const Eigen::Vector3f& q : p.scan.surface_map()) {
+        if (std::isfinite(q.x())) {
+          EXPECT_TRUE(q.x() > 19.0F || q.z() > 1.0F) << q.transpose();  // floor points only within 1 m of the vehicle
+        }
+      }
+    } else {
+      EXPECT_EQ(p.scan.floor_points(), 0U);
+      EXPECT_NEAR(step.frame.p_nn_map_m.z(), 0.0, 1e-6);  // the floor
+      EXPECT_LT(step.frame.d_m, 7.0);
+    }
+  }
+}
+
+// A face of any angle the family has (55-80 deg), seen from above its toe, keeps every point:
+// the scan column crosses it at least as steeply as the face itself.
+TEST(SurfaceFilter, GivenFacesFrom55To80Degrees_WhenFloorRejectionIsOn_ThenNoFacePointIsDropped) {
+  for (const double angle_deg : {55.0, 65.0, 80.0}) {
+    test::Scene face;
+    const double cot = 1.0 / std::tan(angle_deg * kDeg);
+    for (float y = -30.0F; y <= 30.0F; y += 0.5F) {
+      std::uint32_t rings = 0;
+      for (float z = -12.0F; z <= 20.0F; z += 0.5F) {
+        face.points.emplace_back(static_cast<float>(20.0 + z * cot), y, z);
+        ++rings;
+      }
+      face.rings = rings;
+      ++face.columns;
+    }
+    const ViewPose vehicle{Vector3d(0, 0, 6), 0.0};
+    Processed p;
+    process(p, face, vehicle, FilterParams{});
+    EXPECT_GT(p.scan.kept_points(), 100U) << angle_deg;
+    EXPECT_EQ(p.scan.floor_points(), 0U) << angle_deg;
+  }
+}
+
 }  // namespace
 }  // namespace saflip

@@ -19,6 +19,14 @@ using Eigen::Vector3d;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// DESIGN 4.1 as written: saflip's refinements (face span, distance at the reference) off.
+core::ViewParams equations() {
+  core::ViewParams p{};
+  p.face_span_m = 0.0;
+  p.distance_at_ref = false;
+  return p;
+}
+
 double expected_d_hov(double d) {
   return 2.0 * std::tan(69.4 * kDeg / 2.0) * d * (1.0 - 0.8);
 }
@@ -39,7 +47,7 @@ const test::IndexedScene& wall_25m() {
 }
 
 TEST(ViewStep, GivenPlaneWall25mAhead_WhenStepping_ThenEveryTermMatchesTheHandComputation) {
-  const ViewParams p;  // paper defaults: d_view 20, alpha 69.4, beta 45, gamma 0.8
+  const ViewParams p = equations();  // paper defaults: d_view 20, alpha 69.4, beta 45, gamma 0.8
   const ViewPose start{Vector3d::Zero(), 0.0};
   const ViewStep s = core::view_step(wall_25m().source(), start, nullptr, SignRule::fixed_signs(1, 0), p);
 
@@ -61,7 +69,7 @@ TEST(ViewStep, GivenPlaneWall25mAhead_WhenStepping_ThenEveryTermMatchesTheHandCo
 }
 
 TEST(ViewStep, GivenEverySignPair_WhenStepping_ThenReferenceIsTheDesignSum) {
-  const ViewParams p;
+  const ViewParams p = equations();
   const ViewPose start{Vector3d::Zero(), 0.0};
   for (int s_h = -1; s_h <= 1; ++s_h) {
     for (int s_v = -1; s_v <= 1; ++s_v) {
@@ -76,14 +84,14 @@ TEST(ViewStep, GivenEverySignPair_WhenStepping_ThenReferenceIsTheDesignSum) {
 }
 
 TEST(ViewStep, GivenSignsOutsideTheSet_WhenStepping_ThenTheyAreClampedToUnitSigns) {
-  const ViewParams p;
+  const ViewParams p = equations();
   const ViewStep s = core::view_step(wall_25m().source(), ViewPose{}, nullptr, SignRule::fixed_signs(7, -3), p);
   EXPECT_EQ(s.decision.signs.h, 1);
   EXPECT_EQ(s.decision.signs.v, -1);
 }
 
 TEST(ViewStep, GivenCameraYawedLeft_WhenStepping_ThenReferenceYawSubtractsCameraYaw) {
-  ViewParams p;
+  ViewParams p = equations();
   p.camera_yaw_rad = 90.0 * kDeg;  // camera looks out of the left side
   const ViewStep s = core::view_step(wall_25m().source(), ViewPose{Vector3d::Zero(), -90.0 * kDeg}, nullptr,
                                      SignRule::fixed_signs(0, 0), p);
@@ -96,7 +104,7 @@ TEST(ViewStep, GivenCameraYawedLeft_WhenStepping_ThenReferenceYawSubtractsCamera
 TEST(ViewStep, GivenWallAboveVehicle_WhenStepping_ThenNuYFallsBackToHeadingLeftAndTheVehicleStillMoves) {
   // A ceiling at z = 10 m: the nearest point is straight up, up x nu_x = 0. The paper's
   // unnormalised nu_y would be zero here and the lateral step would vanish (the original stall).
-  ViewParams p;
+  ViewParams p = equations();
   p.d_view_m = 6.0;
   const double yaw = 0.3;
   const Vector3d left(-std::sin(yaw), std::cos(yaw), 0.0);
@@ -131,7 +139,7 @@ TEST(ViewStep, GivenSteepButNotDegenerateNearestPoint_WhenStepping_ThenNuYIsNorm
   // Nearest point 80 deg above: |up x nu_x| = cos(80 deg) = 0.17, above the 1e-3 threshold.
   const Vector3d p_nn(std::cos(80 * kDeg) * 12.0, 0.0, std::sin(80 * kDeg) * 12.0);
   const test::IndexedScene s1(test::single_point(p_nn.cast<float>()));
-  const ViewStep s = core::view_step(s1.source(), ViewPose{}, nullptr, SignRule::fixed_signs(1, 0), ViewParams{});
+  const ViewStep s = core::view_step(s1.source(), ViewPose{}, nullptr, SignRule::fixed_signs(1, 0), equations());
   ASSERT_EQ(s.status, StepStatus::kOk);
   EXPECT_FALSE(s.frame.nu_y_kept);
   EXPECT_NEAR(s.frame.nu_y.norm(), 1.0, 1e-6);
@@ -142,14 +150,14 @@ TEST(ViewStep, GivenSteepButNotDegenerateNearestPoint_WhenStepping_ThenNuYIsNorm
 TEST(ViewStep, GivenEmptySurface_WhenStepping_ThenStatusIsNoSurfaceAndReferenceIsTheStart) {
   const test::IndexedScene s(test::no_return());
   const ViewPose start{Vector3d(1, 2, 3), 0.5};
-  const ViewStep step = core::view_step(s.source(), start, nullptr, SignRule::fixed_signs(1, 0), ViewParams{});
+  const ViewStep step = core::view_step(s.source(), start, nullptr, SignRule::fixed_signs(1, 0), equations());
   EXPECT_EQ(step.status, StepStatus::kNoSurface);
   expect_near(step.ref.p_map_m, start.p_map_m, 0.0);
 }
 
 TEST(ViewStep, GivenVehicleOnASurfacePoint_WhenStepping_ThenStatusIsOnSurface) {
   const ViewPose start{Vector3d(25, 0, 0), 0.0};
-  const ViewStep step = core::view_step(wall_25m().source(), start, nullptr, SignRule::fixed_signs(1, 0), ViewParams{});
+  const ViewStep step = core::view_step(wall_25m().source(), start, nullptr, SignRule::fixed_signs(1, 0), equations());
   EXPECT_EQ(step.status, StepStatus::kOnSurface);
 }
 

@@ -22,13 +22,14 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
   }
   if (!r.map_keys(n, "planner",
                   {"d_view_m", "hfov_deg", "vfov_deg", "gamma_h", "gamma_v", "horizon", "camera_yaw_deg", "face_span_m",
-                   "distance_at_ref"})) {
+                   "distance_at_ref", "rule"})) {
     return false;
   }
   double hfov_deg = core::rad_to_deg(v.hfov_rad);
   double vfov_deg = core::rad_to_deg(v.vfov_rad);
   double cam_deg = core::rad_to_deg(v.camera_yaw_rad);
   std::int64_t horizon = v.horizon;
+  std::string rule = v.rule == core::StepRule::kPaper ? "paper" : "saflip";
   const bool ok = r.number(n, "d_view_m", "planner", Range{0.0, 1e4, true, false}, v.d_view_m) &&
                   r.number(n, "hfov_deg", "planner", Range{0.0, 180.0, true, true}, hfov_deg) &&
                   r.number(n, "vfov_deg", "planner", Range{0.0, 180.0, true, true}, vfov_deg) &&
@@ -37,7 +38,12 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
                   r.integer(n, "horizon", "planner", 1, core::kMaxHorizon, horizon) &&
                   r.number(n, "camera_yaw_deg", "planner", Range{-180.0, 180.0}, cam_deg) &&
                   r.number(n, "face_span_m", "planner", Range{0.0, 1e3}, v.face_span_m) &&
-                  r.boolean(n, "distance_at_ref", "planner", v.distance_at_ref);
+                  r.boolean(n, "distance_at_ref", "planner", v.distance_at_ref) &&
+                  r.choice(n, "rule", "planner", {"saflip", "paper"}, rule);
+  v.rule = rule == "paper" ? core::StepRule::kPaper : core::StepRule::kSaflip;
+  if (!n["face_span_m"] && n["d_view_m"]) {
+    v.face_span_m = v.d_view_m;  // the default span is the viewing distance (about the image's width)
+  }
   v.hfov_rad = core::deg_to_rad(hfov_deg);
   v.vfov_rad = core::deg_to_rad(vfov_deg);
   v.camera_yaw_rad = core::deg_to_rad(cam_deg);
@@ -50,16 +56,22 @@ bool read_filter(Reader& r, const YAML::Node& root, core::FilterParams& f) {
   if (!n) {
     return true;
   }
-  if (!r.map_keys(n, "filter", {"mode", "margin_deg", "range_min_m", "range_max_m", "ground_band_m"})) {
+  if (!r.map_keys(n, "filter",
+                  {"mode", "margin_deg", "range_min_m", "range_max_m", "ground_band_m", "floor_slope_deg",
+                   "floor_min_below_m"})) {
     return false;
   }
   std::string mode = f.mode == core::FilterMode::kNone ? "none" : "cone";
   double margin_deg = core::rad_to_deg(f.margin_rad);
+  double floor_deg = core::rad_to_deg(f.floor_slope_max_rad);
   const bool ok = r.choice(n, "mode", "filter", {"none", "cone"}, mode) &&
                   r.number(n, "margin_deg", "filter", Range{0.0, 45.0}, margin_deg) &&
                   r.number(n, "range_min_m", "filter", Range{0.0, 1e4}, f.range_min_m) &&
                   r.number(n, "range_max_m", "filter", Range{0.0, 1e4, true, false}, f.range_max_m) &&
-                  r.number(n, "ground_band_m", "filter", Range{0.0, 1e4}, f.ground_band_m);
+                  r.number(n, "ground_band_m", "filter", Range{0.0, 1e4}, f.ground_band_m) &&
+                  r.number(n, "floor_slope_deg", "filter", Range{0.0, 90.0, false, true}, floor_deg) &&
+                  r.number(n, "floor_min_below_m", "filter", Range{0.0, 1e3}, f.floor_min_below_m);
+  f.floor_slope_max_rad = core::deg_to_rad(floor_deg);
   f.mode = mode == "none" ? core::FilterMode::kNone : core::FilterMode::kCone;
   f.margin_rad = core::deg_to_rad(margin_deg);
   if (ok && !(f.range_min_m < f.range_max_m)) {

@@ -6,6 +6,13 @@
 //
 // TRANSIT flies to W_1 surface-relative (the view step holds d_view and steps tangentially toward
 // W_1), so "at a safe distance" is the planner's own stand-off; W_1 reached -> INSPECT toward W_2.
+// From a take-off point far from the face (no surface of interest within d_view + step_max/2,
+// where one view step could exceed step_max, and W_1's view pose farther than that) or below W_1's height,
+// TRANSIT first climbs to W_1's height, then flies straight toward W_1's view pose (W_1 + d_view
+// toward the start, level with W_1) in steps of step_max/2, the camera toward W_1; safety checks
+// every reference (clearance against each scan, geofence, step), so a path it forbids holds with
+// the reason, never flies through. Once the face is within reach the surface-relative approach
+// takes over, for good (near the view pose with no surface: HOLD, no surface, as on the face).
 // INSPECT sweeps toward W_j with the landmark sign rule (view_step.hpp: horizontal sweeps, then the
 // vertical overlap switch), offsets measured in the face's tangent plane. After W_M: RETURN, first
 // surface-relative toward the start position (tangential offsets), then straight steps of at most
@@ -16,6 +23,25 @@
 // the cause has cleared (sensors fresh again; a surface again; a horizon safety accepts), goes to
 // RETURN after hold_timeout (or at once after a no-surface hold with on_no_surface: return), and to
 // ABORT if the interrupted state was RETURN itself.
+//
+// A pose estimate that is not finite (position or yaw) is refused at the boundary: counted
+// (non_finite_poses()), the mission goes to HOLD with kNonFiniteInput and holds at the last finite
+// pose it was given - never at the pose it refused. With no finite pose yet there is no reference to
+// send (has_reference false: the autopilot keeps its own hover). The mission stays in HOLD while the
+// pose is non-finite (no probe, no RETURN planned from it) and resumes as usual once it is finite.
+// As a last line, a reference that is not finite is never published (has_reference false, counted).
+//
+// Between two landmark rows the mission sweeps back and forth one vertical step apart
+// (boustrophedon, DESIGN 4.4): when the leg to W_t is vertical (W_t above or below W_t-1, within a
+// horizontal step of it, more than a vertical step d_vov away) and the leg before it was a row
+// (W_t-2 to W_t-1 longer than a horizontal step, level), the rise is split into n equal steps of
+// at most d_vov (n odd, so the last sweep ends where W_t is) and the mission flies the n - 1 sweeps
+// in between over the row's extent, W_t-2 to W_t-1: climb one step, sweep to the other end, climb,
+// sweep back, ... then the last climb reaches W_t. These intermediate targets are not landmarks
+// (no landmark event); the sweep events mark each sweep. d_hov and d_vov are taken at d_view; the
+// leg's view steps use the vertical overlap of its climb (1 - climb / (2 tan(beta/2) d_view), at
+// least gamma_V), so each climb lands on its sweep's height.
+// planner.rule: paper does not sweep (it flies to W_t as the paper's rule does).
 //
 // Landmark progress is judged at the vehicle's position each cycle (the first step's frame); the
 // horizon predicts ahead with the same rule but never advances the landmark.
@@ -99,8 +125,17 @@ class Mission {
   [[nodiscard]] EventBuffer& events() { return events_; }
   [[nodiscard]] const EventBuffer& events() const { return events_; }
   [[nodiscard]] std::uint32_t landmark() const { return landmark_; }
+  /// The point the mission steers toward now: W_landmark, or an intermediate sweep's end.
+  [[nodiscard]] Eigen::Vector3d current_target() const { return target(); }
+  /// Intermediate sweep targets reached so far toward the current landmark, and in all.
+  [[nodiscard]] std::uint32_t sweep_target() const { return sweep_target_; }
+  [[nodiscard]] std::uint32_t sweep_targets() const { return sweep_targets_; }
   [[nodiscard]] const ViewPose& start_pose() const { return start_; }
   [[nodiscard]] MissionState held_state() const { return resume_state_; }
+  /// Pose estimates refused as non-finite, since init.
+  [[nodiscard]] std::uint32_t non_finite_poses() const { return non_finite_poses_; }
+  /// References refused as non-finite at publication (should stay 0), since init.
+  [[nodiscard]] std::uint32_t non_finite_references() const { return non_finite_references_; }
 
  private:
   enum class Sweep : std::uint8_t { kNone, kHorizontal, kVertical };
@@ -115,11 +150,17 @@ class Mission {
   void plan_straight(const ViewPose& from, const Eigen::Vector3d& target, double yaw_rad);
   void publish_horizon(std::int64_t t_ns);
   void hold_here(const ViewPose& pose);
+  void refuse_pose(const MissionInput& in);
+  void guard_output();
   void enter_hold(const MissionInput& in, EventReason reason);
   void transition(MissionState to, EventReason reason, std::int64_t t_ns);
   void note_sweep(const Signs& s, std::int64_t t_ns);
   [[nodiscard]] SignRule rule_toward(const Eigen::Vector3d& target_map_m) const;
   void new_target() { directions_ = Signs{0, 0}; }
+  void plan_sweeps();
+  [[nodiscard]] const ViewParams& active_view() const;
+  [[nodiscard]] bool plan_far_transit(const MissionInput& in, const NearestSource& surface);
+  [[nodiscard]] Eigen::Vector3d target() const;
   void emit(EventReason reason, std::int64_t t_ns);
 
   MissionRoute route_{};
@@ -136,6 +177,17 @@ class Mission {
   Sweep sweep_ = Sweep::kNone;
   Signs directions_{};  // of the last steps taken toward the current target (SignRule::h_direction)
   int sweep_h_ = 0;     // of the mission's last horizontal step (SignRule::sweep_h)
+  // Intermediate sweeps before W_landmark_: 2 targets per sweep (climb, then sweep), n steps.
+  static constexpr std::uint32_t kMaxRiseSteps = 63;
+  std::uint32_t rise_steps_ = 0;
+  ViewParams leg_view_{};  // params_.view with the leg's vertical overlap (rise_steps_ > 0)
+  std::uint32_t sweep_targets_ = 0;
+  std::uint32_t sweep_target_ = 0;
+  bool transit_near_ = false;  // TRANSIT has reached the face: surface-relative from here on
+  bool has_finite_pose_ = false;
+  ViewPose last_finite_pose_{};  // the last finite pose estimate: where a refused pose holds
+  std::uint32_t non_finite_poses_ = 0;
+  std::uint32_t non_finite_references_ = 0;
   Horizon horizon_{};
   MissionOutput out_{};
   EventBuffer events_{};

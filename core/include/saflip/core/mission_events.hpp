@@ -31,6 +31,7 @@ enum class EventReason : std::uint8_t {
   kNoSurfaceReturn,       // HOLD -> RETURN (on_no_surface: return)
   kReturnBlocked,         // HOLD (interrupting RETURN) timed out -> ABORT
   kOperatorAbort,         // -> ABORT
+  kNonFiniteInput,        // -> HOLD: the pose estimate is not finite (refused, counted; hold at the last finite pose)
 };
 [[nodiscard]] const char* to_string(EventReason r);
 

@@ -24,6 +24,17 @@ inline constexpr double rad_to_deg(double rad) {
 /// Longest horizon a planner is sized for; N is validated against it.
 inline constexpr std::uint32_t kMaxHorizon = 64;
 
+/// Which step rule the planner runs (DESIGN 4.4).
+enum class StepRule : std::uint8_t {
+  kSaflip,  // the default: works on every site without per-site keys (README, planner section)
+  // The paper's step exactly, for comparison: equations 1-5 with up x nu_x left unnormalised, the
+  // landmark signs of DESIGN 4.4 as written (s_h = sign(nu_y.(W - x)) beyond half a horizontal
+  // step, then s_v = sign(nu_z.(W - x)) beyond half a vertical step), none of saflip's
+  // refinements: no face span, no distance at the reference, no crossing, corner, climb or
+  // hysteresis rule. face_span_m and distance_at_ref are ignored.
+  kPaper,
+};
+
 /// The view-pose step (DESIGN 4.1, 4.2).
 struct ViewParams {
   double d_view_m = 20.0;              // viewing distance to hold
@@ -37,13 +48,15 @@ struct ViewParams {
   // alone, DESIGN 4.1 step 5 and 4.4 as in the paper). On rough rock the nearest point's
   // direction swings with every bump (+-20 deg on the simulated pit's 0.3 m roughness): the camera
   // swung with it, and a landmark 18 m off the face jumped by metres along it from one step to the
-  // next. About half the image footprint squares both to the face the image will hold.
-  double face_span_m = 0.0;
+  // next. About the image footprint squares both to the face the image will hold. The default is
+  // d_view (the loader keeps it so when a file sets d_view but not the span); 0 = the paper's.
+  double face_span_m = 20.0;
   // Move x_ref along nu'_x to d_view from its own nearest point (false: d_insp corrects the
   // distance only at x, DESIGN 4.1 step 4 as in the paper, so x_ref keeps whatever the face does
   // over the step). Where the face steps - a vertical switch past a bench crest onto the face set
   // back behind the berm - the paper's reference missed d_view by 2 m; the next step corrected it.
-  bool distance_at_ref = false;
+  bool distance_at_ref = true;
+  StepRule rule = StepRule::kSaflip;
 };
 
 enum class FilterMode : std::uint8_t {
@@ -62,6 +75,11 @@ struct FilterParams {
   // d_view (20 m x tan(27.5 deg) = 10.4 m would cut the face) - so the default is off and
   // missions over a bench floor set it (e.g. 8 m).
   double ground_band_m = 0.0;
+  // Floor rejection: points more than floor_min_below_m below the vehicle on a surface that
+  // slopes less than floor_slope_max_rad along the scan's column are not surface (0 = off). Faces
+  // are 55-80 deg, floors and berms a few degrees: 30 deg leaves room for 0.5 m roughness on both.
+  double floor_slope_max_rad = deg_to_rad(30.0);
+  double floor_min_below_m = 1.0;
 };
 
 /// What the mission does when no point of the surface of interest is left (DESIGN 4.3, 4.4).

@@ -17,7 +17,10 @@
 //     (so in front: r.h > 0);
 //   - inside the vertical cone: elevation atan2(r.z, |r_xy|) within +-(beta/2 + margin);
 //   - range_min <= |r| <= range_max;
-//   - not below the ground band: r.z >= -ground_band_m (when ground_band_m > 0).
+//   - not below the ground band: r.z >= -ground_band_m (when ground_band_m > 0);
+//   - not on a floor: a point more than floor_min_below_m below the vehicle whose column (the
+//     rings a stride below and above it) slopes less than floor_slope_max - ground, bench floors
+//     and berms, told from faces of any angle by the organised scan's local slope.
 // FilterMode::kNone keeps every finite point (the paper's raw behaviour).
 
 #include <Eigen/Core>
@@ -68,7 +71,8 @@ class ScanProcessor {
 
   /// Transforms and filters one scan. `points_sensor` must have rings * columns points and fit
   /// the capacity; false (buffers emptied) otherwise. `vehicle` gives x and the heading of the
-  /// cone. No allocation; O(points), one pass. Not thread-safe.
+  /// cone. A non-finite T_map_sensor or vehicle pose refuses the scan (counted) and empties the
+  /// buffers. No allocation; O(points), one pass. Not thread-safe.
   bool process(std::span<const Eigen::Vector3f> points_sensor, std::uint32_t rings, std::uint32_t columns,
                const Transform& T_map_sensor, const ViewPose& vehicle, const ViewParams& view,
                const FilterParams& filter);
@@ -82,14 +86,18 @@ class ScanProcessor {
   /// Finite input points of the last scan, and how many of them the filter kept.
   [[nodiscard]] std::uint32_t finite_points() const { return finite_; }
   [[nodiscard]] std::uint32_t kept_points() const { return kept_; }
-  /// Scans refused (layout did not fit) since init.
+  /// Scans refused (layout did not fit, or a non-finite transform or vehicle pose) since init.
   [[nodiscard]] std::uint32_t refused_scans() const { return refused_; }
+  /// Points of the last scan the cone kept and floor rejection dropped.
+  [[nodiscard]] std::uint32_t floor_points() const { return floor_; }
+  /// Points the filter kept whose map coordinates were not finite (dropped), since init.
+  [[nodiscard]] std::uint32_t non_finite_points() const { return non_finite_; }
 
  private:
   std::unique_ptr<Eigen::Vector3f[]> surface_;
   std::uint32_t capacity_ = 0;
   std::uint32_t size_ = 0, rings_ = 0, columns_ = 0, surface_columns_ = 0;
-  std::uint32_t finite_ = 0, kept_ = 0, refused_ = 0;
+  std::uint32_t finite_ = 0, kept_ = 0, refused_ = 0, non_finite_ = 0, floor_ = 0;
   bool avx2_ = false;  // the CPU runs the AVX2 build of the filter loop (checked in init)
 };
 

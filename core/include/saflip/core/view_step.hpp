@@ -63,6 +63,10 @@ struct SurfaceFrame {
 /// orthogonal to nu_x and normalised; if that too is degenerate, any horizontal unit vector is used).
 StepStatus surface_frame(const NearestSource& surface, const Eigen::Vector3d& x_map_m,
                          const Eigen::Vector3d& fallback_nu_y, SurfaceFrame& out);
+/// The paper's steps 1-2: nu_y = up x nu_x unnormalised (|nu_y| = cos(elevation of nu_x)), nu_z =
+/// nu_x x nu_y; the fallback only where up x nu_x vanishes below 1e-3 (DESIGN 4.1).
+StepStatus surface_frame_paper(const NearestSource& surface, const Eigen::Vector3d& x_map_m,
+                               const Eigen::Vector3d& fallback_nu_y, SurfaceFrame& out);
 
 /// How the mission chooses the signs (DESIGN 4.4).
 struct SignRule {
@@ -93,12 +97,15 @@ struct SignRule {
   // side its offset is on flips with every jitter of nu_x: there the sweep carries on the way it
   // came (the simulated building corner stepped back and forth twice before turning without it).
   int sweep_h = 0;
+  // The paper's rule (StepRule::kPaper): offsets nu_y.(W - x) and nu_z.(W - x), half-step gates,
+  // none of the refinements above (vertical_phase, the depth and the directions are ignored).
+  bool paper = false;
 
   static SignRule fixed_signs(int s_h, int s_v) {
-    return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0};
+    return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0, false};
   }
   static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
-    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0, 0, 0, 0};
+    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0, 0, 0, 0, false};
   }
   /// This rule after a step with signs `taken`: the directions and the phase it leaves behind.
   [[nodiscard]] SignRule after(const Signs& taken) const {
