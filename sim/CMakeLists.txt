@@ -12,6 +12,7 @@ add_subdirectory(log)
 add_subdirectory(vehicle)
 add_subdirectory(report)
 add_subdirectory(run)
+add_subdirectory(batch)
 
 # The host tool `saflip`. Each sub-command lives in its own tool/cmd_<name>.cpp and registers in
 # tool/main.cpp; add its source and libraries below.
@@ -32,4 +33,4 @@ target_sources(saflip_cli PRIVATE tool/cmd_plan.cpp tool/plan_offline.cpp)
 target_link_libraries(saflip_cli PRIVATE saflip_core saflip_config saflip_sim_io nlohmann_json::nlohmann_json)
 # saflip sim run: the main job - fly, score and report a simulated mission.
 target_sources(saflip_cli PRIVATE tool/cmd_sim.cpp)
-target_link_libraries(saflip_cli PRIVATE saflip_sim_run)
+target_link_libraries(saflip_cli PRIVATE saflip_sim_run saflip_sim_batch)

@@ -294,10 +294,13 @@ void Mission::plan_sweeps() {
   const Eigen::Vector3d& c = route_.waypoints_map_m[landmark_];
   const double d_hov = horizontal_step_m(params_.view, params_.view.d_view_m);
   const double d_vov = vertical_step_m(params_.view, params_.view.d_view_m);
-  const double row_m = (b - a).head<2>().norm();
-  const double across_m = (c - b).head<2>().norm();
+  const Eigen::Vector2d row = (b - a).head<2>();
+  const double row_m = row.norm();
+  // Along the row only: the next row may lie deeper (on the bench behind the berm), which the
+  // sweeps never follow (DESIGN 4.4: depth is what the planner must not follow).
+  const double along_m = row_m > 0.0 ? std::abs((c - b).head<2>().dot(row) / row_m) : 0.0;
   const double rise_m = c.z() - b.z();
-  if (!(row_m > d_hov && std::abs(b.z() - a.z()) <= d_vov && across_m <= d_hov && std::abs(rise_m) > d_vov)) {
+  if (!(row_m > d_hov && std::abs(b.z() - a.z()) <= d_vov && along_m <= d_hov && std::abs(rise_m) > d_vov)) {
     return;
   }
   auto n = static_cast<std::uint32_t>(std::min(std::ceil(std::abs(rise_m) / d_vov), double{kMaxRiseSteps}));

@@ -1,8 +1,8 @@
 # The demo mission `saflip sim run` flies with no argument: a hard-rock open-pit wall (three 12 m
 # benches, 70 deg faces, 8 m berms, 0.3 m roughness), whose face has receded by up to 8 m since
 # the model the landmarks were drawn on. Two rows of landmarks, one per bench face (the first and
-# the second bench), so the mission sweeps one row, makes a vertical overlap switch past the berm,
-# and sweeps back along the second.
+# the second bench); between them the mission sweeps back and forth one vertical step apart, past
+# the berm, up to the second row.
 version: 1
 name: demo_pit
 
@@ -21,14 +21,9 @@ vehicle:
   gust_std_mps: 0.5
   seed: 3
 
-# The paper's parameters; on rough blasted rock the view yaw and the landmark offsets follow the
-# face over 20 m (about the image width) rather than the nearest bump, and each view pose holds
-# d_view from its own nearest point.
-planner: {d_view_m: 20, hfov_deg: 69.4, vfov_deg: 45, gamma_h: 0.8, gamma_v: 0.8, horizon: 5,
-          face_span_m: 20, distance_at_ref: true}
-# The surface of interest is what the camera sees, less what lies more than 8 m below the vehicle:
-# from the second row, the berm and the crest of the bench below are not the face being imaged.
-filter: {margin_deg: 0, ground_band_m: 8}
+# The paper's parameters and saflip's defaults: no planner or filter keys tuned for this site
+# (the face span, the distance at the reference and floor rejection are on by default).
+planner: {d_view_m: 20, hfov_deg: 69.4, vfov_deg: 45, gamma_h: 0.8, gamma_v: 0.8, horizon: 5}
 safety: {clearance_min_m: 5, step_max_m: 15}
 geofence:
   polygon: [[-90, -70], [90, -70], [90, 40], [-90, 40]]

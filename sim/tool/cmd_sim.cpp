@@ -1,14 +1,19 @@
 // `saflip sim run [MISSION.yaml]`: the main job (DESIGN 7). Flies the mission (the shipped demo
 // when no file is given) in the simulator, writes out/<name>/{metrics.json, report.html,
 // flight.mcap} and prints a summary table. A progress line on a terminal, quiet otherwise.
+// `saflip sim batch SPEC [--seeds N] [--jobs J] [--shard I/N]`: missions x seeds (sim/batch),
+// one row per run in <out>/<spec name>/batch.{csv,json} and summary.html; exit 1 when a run fails
+// a bar. `saflip sim batch merge TABLE.json... --out DIR` joins shards' tables.
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "saflip/sim/batch/batch.hpp"
 #include "saflip/sim/run/sim_runner.hpp"
 
 namespace saflip::tool {
@@ -91,6 +96,58 @@ int run(const SimRunOptions& opt) {
   return 0;
 }
 
+struct SimBatchOptions {
+  std::string spec;
+  int seeds = 0;
+  int jobs = 1;
+  std::string shard = "1/1";
+  std::string out_root = "out";
+  bool quiet = false;
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+};
+
+int batch(const SimBatchOptions& opt) {
+  sim::batch::Spec spec;
+  std::string error;
+  if (!sim::batch::load_spec(opt.spec, spec, error)) {
+    std::cerr << "saflip sim batch: " << error << "\n";
+    return kExitBadInput;
+  }
+  sim::batch::Options o;
+  o.seeds = opt.seeds;
+  o.jobs = opt.jobs;
+  o.out_root = opt.out_root;
+  o.quiet = opt.quiet;
+  if (!sim::batch::parse_shard(opt.shard, o.shard)) {
+    std::cerr << "saflip sim batch: --shard: expected I/N with 1 <= I <= N, got '" << opt.shard << "'\n";
+    return kExitBadInput;
+  }
+  nlohmann::json rows;
+  if (!sim::batch::run_batch(spec, o, rows, error)) {
+    std::cerr << "saflip sim batch: " << error << "\n";
+    return kExitBadInput;
+  }
+  int passed = 0;
+  for (const auto& r : rows) {
+    passed += r["pass"].get<bool>() ? 1 : 0;
+  }
+  if (!opt.quiet) {
+    std::printf("saflip sim batch: %s: %d of %zu runs pass; %s/%s/{batch.csv, batch.json, summary.html}\n",
+                spec.name.c_str(), passed, rows.size(), opt.out_root.c_str(), spec.name.c_str());
+  }
+  return passed == static_cast<int>(rows.size()) ? 0 : 1;
+}
+
+int merge(const SimBatchOptions& opt) {
+  std::string error;
+  if (!sim::batch::merge_tables(opt.merge_inputs, opt.merge_out, error)) {
+    std::cerr << "saflip sim batch merge: " << error << "\n";
+    return kExitBadInput;
+  }
+  return 0;
+}
+
 }  // namespace
 
 void add_sim_command(CLI::App& app, int& exit_code) {
@@ -103,6 +160,31 @@ void add_sim_command(CLI::App& app, int& exit_code) {
   run_cmd->add_option("--out", opt->out_root, "Folder for out/<mission>/ results (default: out)");
   run_cmd->add_flag("--quiet", opt->quiet, "No progress line and no summary table");
   run_cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
+
+  auto bopt = std::make_shared<SimBatchOptions>();
+  auto* batch_cmd = sim_cmd->add_subcommand("batch", "Fly missions x seeds and tabulate every run against the bars");
+  batch_cmd->add_option("spec", bopt->spec, "Batch spec (YAML)")->check(CLI::ExistingFile);
+  batch_cmd->add_option("--seeds", bopt->seeds, "Seeds per scenario (default: the spec's)")
+      ->check(CLI::Range(1, 10'000));
+  batch_cmd->add_option("--jobs", bopt->jobs, "Runs in parallel (default 1)")->check(CLI::Range(1, 64));
+  batch_cmd->add_option("--shard", bopt->shard, "Run only shard I of N (1-based), e.g. 3/8");
+  batch_cmd->add_option("--out", bopt->out_root, "Folder for <out>/<spec name>/ (default: out)");
+  batch_cmd->add_flag("--quiet", bopt->quiet, "No per-run lines and no summary line");
+  auto* merge_cmd = batch_cmd->add_subcommand("merge", "Join shards' batch.json tables");
+  merge_cmd->add_option("tables", bopt->merge_inputs, "batch.json files of the shards")
+      ->required()
+      ->check(CLI::ExistingFile);
+  merge_cmd->add_option("--out", bopt->merge_out, "Folder for the merged tables")->required();
+  merge_cmd->callback([bopt, &exit_code] { exit_code = merge(*bopt); });
+  batch_cmd->callback([bopt, batch_cmd, &exit_code] {
+    if (batch_cmd->got_subcommand("merge")) {
+      return;
+    }
+    if (bopt->spec.empty()) {
+      throw CLI::RequiredError("spec");
+    }
+    exit_code = batch(*bopt);
+  });
 }
 
 }  // namespace saflip::tool

@@ -58,10 +58,11 @@ TEST(SimScenarios, GivenExternalBuildingCorner_WhenFlown_ThenInspectionBarMet) {
   expect_inspection_bar(m, fly(m));
 }
 
-// The receded, curved, rough pit wall: the whole bar, and the one vertical overlap switch the
-// two rows need made once - a switch that bobbed up and down at the row end (the frame jumps at
-// the bench crests) or a sweep that stepped back and forth over a landmark would show as more.
-TEST(SimScenarios, GivenRecededPitWallDemo_WhenFlown_ThenInspectionBarMetWithOneVerticalSwitch) {
+// The receded, curved, rough pit wall with saflip's defaults: the whole bar, and between the two
+// rows (14 m apart, on two bench faces) the sweeps one vertical step apart - 5 climbs, 4
+// intermediate sweeps. A switch that bobbed up and down at a row end (the frame jumps at the bench
+// crests) or a sweep that stepped back and forth over a landmark would show as more.
+TEST(SimScenarios, GivenRecededPitWallDemo_WhenFlown_ThenInspectionBarMetWithSweepsOneVerticalStepApart) {
   const auto m = load("demo_pit.yaml");
   const auto r = fly(m);
   expect_inspection_bar(m, r);
@@ -71,8 +72,12 @@ TEST(SimScenarios, GivenRecededPitWallDemo_WhenFlown_ThenInspectionBarMetWithOne
     vertical += e.reason == EventReason::kVerticalSwitch && e.state == MissionState::kInspect ? 1 : 0;
     horizontal += e.reason == EventReason::kHorizontalSweep && e.state == MissionState::kInspect ? 1 : 0;
   }
-  EXPECT_EQ(vertical, 1);
-  EXPECT_EQ(horizontal, 1);
+  EXPECT_GE(vertical, 4);
+  EXPECT_LE(vertical, 6);
+  EXPECT_GE(horizontal, 4);
+  EXPECT_LE(horizontal, 6);
+  // Adjacent sweeps overlap (0.20 with one switch between the rows).
+  EXPECT_GE(r.metrics.side_overlap.median, 0.7);
 }
 
 TEST(SimScenarios, GivenWallWithGap_WhenFlown_ThenHoldOnNoSurfaceThenReturnAsConfigured) {

@@ -33,7 +33,8 @@
 //
 // Between two landmark rows the mission sweeps back and forth one vertical step apart
 // (boustrophedon, DESIGN 4.4): when the leg to W_t is vertical (W_t above or below W_t-1, within a
-// horizontal step of it, more than a vertical step d_vov away) and the leg before it was a row
+// horizontal step of it along the row - its depth does not count - and more than a vertical step
+// d_vov away) and the leg before it was a row
 // (W_t-2 to W_t-1 longer than a horizontal step, level), the rise is split into n equal steps of
 // at most d_vov (n odd, so the last sweep ends where W_t is) and the mission flies the n - 1 sweeps
 // in between over the row's extent, W_t-2 to W_t-1: climb one step, sweep to the other end, climb,
