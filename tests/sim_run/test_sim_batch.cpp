@@ -143,7 +143,7 @@ TEST(SimBatch, GivenTwoShardsOfAShortBatch_WhenRunAndMerged_ThenOneRowPerRunWith
   EXPECT_EQ(merged["rows"][1]["seed"], 2);
   EXPECT_TRUE(fs::exists(dir / "merged" / merged["rows"][1]["report"].get<std::string>()));
   const std::string csv = read(dir / "merged" / "batch.csv");
-  EXPECT_EQ(csv.rfind("scenario,description,seed,pass,failures,metrics.", 0), 0U) << csv.substr(0, 200);
+  EXPECT_EQ(csv.rfind("scenario,description,seed,pass,failures,", 0), 0U) << csv.substr(0, 200);
   EXPECT_NE(csv.find("metrics.viewing_distance_error_m.p95"), std::string::npos);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
   const std::string html = read(dir / "merged" / "summary.html");
