@@ -14,9 +14,29 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev python3
   # simulator (sim/world): Embree 3 ray casting, Assimp site-model loading
   libembree-dev libassimp-dev
+  # saflip-calib (calib/): Ceres 2.1 for the bundle adjustment and extrinsic solve; OpenCV for
+  # chessboard detection only (libopencv-dev ships the CMake config; calib3d, imgproc, imgcodecs)
+  libceres-dev
+  libopencv-dev
   # HIL tests (tests/hil): User-Mode Linux gives a kernel with vcan where the host has no CAN;
   # can-utils (cansend/candump) for interoperation; iproute2 (`ip`) creates the vcan link
   user-mode-linux can-utils iproute2
+  # the executive's latency benchmark (bench/executive_latency.cpp) runs cyclictest beside it
+  rt-tests
+  # images and reconstruction (sim/render, sim/reconstruct): PNG files, COLMAP's SQLite database,
+  # COLMAP itself (run as a program) and CloudCompare (the recon tests' independent C2M check)
+  libpng-dev libsqlite3-dev colmap cloudcompare
+  # cross builds for the vehicle (toolchain/make-sysroot.sh, the nuc and aarch64 presets):
+  # debootstrap downloads the Debian bullseye sysroots
+  debootstrap
+  # lld links both targets against their sysroot
+  lld
+  # qemu-aarch64 runs the aarch64 tests on this machine
+  qemu-user
+  # dpkg-shlibdeps computes the package's library dependencies for the target
+  dpkg-dev
+  # systemd-analyze verify checks the service unit (deploy.unit_verify)
+  systemd
 )
 
 sudo_cmd=()

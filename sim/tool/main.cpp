@@ -24,9 +24,11 @@ int run(int argc, char** argv) {
   // Sub-commands, one line each.
   add_version_command(app, exit_code);
   add_sim_command(app, exit_code);
+  add_sim_calib_data_command(*app.get_subcommand("sim"), exit_code);
   add_plan_command(app, exit_code);
   add_lidar_command(app, exit_code);
   add_can_command(app, exit_code);
+  add_mavlink_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,6 +13,12 @@ saflip_add_test(NAME test_ouster_codec
   SOURCES test_ouster_codec.cpp
   LIBS saflip_drivers_ouster saflip_drivers_ouster_json saflip_test_support)
 
+# Point geometry over random sensors and packets against the formulas written out in the test.
+saflip_add_test(NAME test_lidar_geometry_properties
+  SOURCES test_lidar_geometry_properties.cpp
+  LIBS saflip_drivers_velodyne saflip_drivers_ouster
+  LABELS "unit;property")
+
 saflip_add_test(NAME test_pcap_reader
   SOURCES test_pcap_reader.cpp
   LIBS saflip_drivers_pcap saflip_test_support)
@@ -21,21 +27,19 @@ saflip_add_test(NAME test_udp_receiver
   SOURCES test_udp_receiver.cpp
   LIBS saflip_drivers_net saflip_test_support)
 
-# The host tool end to end: runs the saflip binary on the real captures.
-find_package(nlohmann_json 3 REQUIRED)
-saflip_add_test(NAME test_lidar_cli
-  SOURCES test_lidar_cli.cpp
-  LIBS nlohmann_json::nlohmann_json
-  LABELS golden)
-target_compile_definitions(test_lidar_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
-add_dependencies(test_lidar_cli saflip_cli)
+# The host tool end to end: runs the saflip binary on the real captures (not in a flight-only
+# build, which has no host tools).
+if(TARGET saflip_cli)
+  find_package(nlohmann_json 3 REQUIRED)
+  saflip_add_test(NAME test_lidar_cli
+    SOURCES test_lidar_cli.cpp
+    LIBS nlohmann_json::nlohmann_json
+    LABELS golden)
+  target_compile_definitions(test_lidar_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
+  add_dependencies(test_lidar_cli saflip_cli)
+endif()
 
 # The firmware's LiDAR path end to end: drivers/lidar_source's sources over a real UdpReceiver.
 saflip_add_test(NAME test_udp_lidar_source
   SOURCES test_udp_lidar_source.cpp
   LIBS saflip_drivers_lidar_source saflip_drivers_net saflip_test_support)
-# saflip_drivers_lidar_source is REALTIME (-fno-rtti), so its polymorphic sources have no typeinfo
-# for UBSan's vptr check to link against; skip that one check in this test only.
-if(SAFLIP_SANITIZE)
-  target_compile_options(test_udp_lidar_source PRIVATE -fno-sanitize=vptr)
-endif()

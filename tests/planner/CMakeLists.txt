@@ -15,11 +15,13 @@ saflip_add_test(NAME test_planner_transit SOURCES test_transit.cpp LIBS saflip_p
 saflip_add_test(NAME test_planner_alloc SOURCES test_planner_alloc.cpp LIBS saflip_core saflip_test_support)
 saflip_add_library(NAME saflip_planner_test_clouds SOURCES cloud_files.cpp DEPENDS Eigen3::Eigen)
 saflip_add_test(NAME test_point_cloud_io SOURCES test_point_cloud_io.cpp LIBS saflip_sim_io saflip_planner_test_clouds)
-# Runs the real `saflip` binary.
-find_package(nlohmann_json 3 REQUIRED)
-saflip_add_test(NAME test_plan_cli SOURCES test_plan_cli.cpp LIBS saflip_planner_test_clouds nlohmann_json::nlohmann_json)
-target_compile_definitions(test_plan_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
-add_dependencies(test_plan_cli saflip_cli)
+# Runs the real `saflip` binary (a host tool: not in a flight-only build).
+if(TARGET saflip_cli)
+  find_package(nlohmann_json 3 REQUIRED)
+  saflip_add_test(NAME test_plan_cli SOURCES test_plan_cli.cpp LIBS saflip_planner_test_clouds nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_plan_cli PRIVATE SAFLIP_CLI="$<TARGET_FILE:saflip_cli>")
+  add_dependencies(test_plan_cli saflip_cli)
+endif()
 
 # libFuzzer target for the cloud readers (ci preset): their sources are compiled into the fuzzer so
 # that they carry coverage instrumentation; 20 s per CI run from the committed seeds.
@@ -39,3 +41,6 @@ if(SAFLIP_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                                          -print_final_stats=1 ${cloud_fuzz_work} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus)
   set_tests_properties(fuzz_point_cloud PROPERTIES LABELS fuzz TIMEOUT 90)
 endif()
+# DESIGN 4.1-4.2 over random parameters, faces and poses against a reference written in the test.
+saflip_add_test(NAME test_planner_view_step_properties SOURCES test_view_step_properties.cpp
+                LIBS saflip_planner_test_scene LABELS "unit;property")
