@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "saflip/core/frames.hpp"
 
@@ -80,8 +81,10 @@ bool Mission::init(const MissionRoute& route, const PlannerParams& params) {
   route_ = route;
   params_ = params;
   ready_ = route.count > 0 && route.count <= MissionRoute::kMaxWaypoints && check(params) == ParamsCheck::kOk;
+  floor_z_m_ = std::numeric_limits<double>::infinity();
   for (std::uint32_t i = 0; ready_ && i < route.count; ++i) {
     ready_ = route.waypoints_map_m[i].allFinite();
+    floor_z_m_ = std::min(floor_z_m_, route.waypoints_map_m[i].z());
   }
   non_finite_poses_ = 0;
   non_finite_references_ = 0;
@@ -282,6 +285,7 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   rule.v_direction = directions_.v;
   rule.sweep_h = sweep_h_;
   rule.paper = params_.view.rule == StepRule::kPaper;
+  rule.min_z_m = floor_z_m_;
   return rule;
 }
 
@@ -448,8 +452,13 @@ Mission::Attempt Mission::plan_return(const MissionInput& in, const NearestSourc
     hold_here(hold_pose_);
     return Attempt{true, EventReason::kNoSurface};
   }
+  // Never lower than the route's lowest landmark until above the start: the ground under the
+  // vehicle is outside the LiDAR's view, so the clearance check cannot see a descent toward it
+  // (a return that sank along the face to a start 4 m below the rows then flew home 5 m over the
+  // ground, clearance 4.9 m). The start's own column is the one the vehicle climbed through.
+  const Eigen::Vector3d above_home(home.x(), home.y(), std::max(home.z(), floor_z_m_));
   if (!return_direct_) {
-    const SignRule rule = rule_toward(home);
+    const SignRule rule = rule_toward(above_home);
     ViewStep& first = horizon_.steps[0];
     first = view_step(surface, in.vehicle, nullptr, rule, params_.view);
     out_.surface = first.status;
@@ -465,7 +474,11 @@ Mission::Attempt Mission::plan_return(const MissionInput& in, const NearestSourc
       emit(EventReason::kReturnApproach, in.t_ns);
     }
   }
-  plan_straight(in.vehicle, home, start_.yaw_rad);
+  const Eigen::Vector3d& x = in.vehicle.p_map_m;
+  const bool over_home = std::hypot(x.x() - home.x(), x.y() - home.y()) <= params_.mission.return_tolerance_m;
+  plan_straight(in.vehicle,
+                over_home ? home : Eigen::Vector3d(home.x(), home.y(), std::max({x.z(), home.z(), floor_z_m_})),
+                start_.yaw_rad);
   return Attempt{true, EventReason::kNoSurface};
 }
 

@@ -218,6 +218,9 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
   const auto s_h = static_cast<double>(step.decision.signs.h);
   const auto s_v = static_cast<double>(step.decision.signs.v);
   step.ref.p_map_m = start.p_map_m + f.nu_x * step.d_insp_m + s_h * f.nu_y * step.d_hov_m + s_v * f.nu_z * step.d_vov_m;
+  if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {
+    step.ref.p_map_m.z() = rule.min_z_m;
+  }
 
   // Step 5: yaw toward the surface as seen from x_ref, not from x (the original code's shortcut).
   step.ref.yaw_rad = start.yaw_rad;
@@ -230,6 +233,9 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     step.d_ref_m = n;
     if (params.distance_at_ref && !paper && n > kMinSurfaceDistance_m) {
       step.ref.p_map_m = p_ref - v * (params.d_view_m / n);
+    }
+    if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {
+      step.ref.p_map_m.z() = rule.min_z_m;
     }
     if (n > kMinSurfaceDistance_m && std::hypot(v.x(), v.y()) >= kDegenerateCross * n) {
       const Eigen::Vector2d toward = span_normal(surface, step.ref.p_map_m, v, face_span_m);

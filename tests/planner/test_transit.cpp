@@ -125,5 +125,39 @@ TEST(Transit, GivenRisingGroundUnderTheWay_WhenFlyingStraight_ThenClearanceVetoe
   }
 }
 
+TEST(
+    Transit,
+    GivenAStartBelowTheRowsAndNoGroundInTheScan_WhenFlown_ThenNoReferenceSinksBelowTheLowestLandmarkUntilOverTheStart) {
+  // The LiDAR does not see the ground under the vehicle, so the scan here has none: only the face.
+  // The return used to sink along the face toward the start's height (16 m below the row) and fly
+  // home straight from there, where the clearance check had nothing to refuse (issue 14: a run
+  // flew 100 m back at 4.9 m over unseen ground). Now it stays at the lowest landmark's height
+  // until over the start and comes down the column it climbed through.
+  const test::Scene face = test::plane_x(20.0F, -40.0F, 60.0F, -22.0F, 12.0F, 0.5F);
+  auto planner = std::make_unique<Planner>();
+  ASSERT_TRUE(
+      planner->init(PlannerParams{}, two_landmarks(), static_cast<std::uint32_t>(face.points.size()), face.rings));
+  const ViewPose start{Vector3d(-100, 5, -16), 0.0};
+  const test::Flight f = test::fly(*planner, face, start, 600);
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 1);
+  const double tolerance_m = PlannerParams{}.mission.return_tolerance_m;
+  bool climbed = false;
+  for (const ViewPose& p : f.path) {
+    const double from_start_m = std::hypot(p.p_map_m.x() - start.p_map_m.x(), p.p_map_m.y() - start.p_map_m.y());
+    climbed = climbed || p.p_map_m.z() >= -1e-6;
+    if (climbed && from_start_m > tolerance_m) {
+      EXPECT_GE(p.p_map_m.z(), -1e-6) << p.p_map_m.transpose();
+    }
+  }
+  EXPECT_TRUE(climbed);
+  for (const core::MissionOutput& o : f.outputs) {
+    for (std::uint32_t k = 0; o.state == MissionState::kInspect && k < o.reference_count; ++k) {
+      EXPECT_GE(o.references[k].p_map_m.z(), -1e-6) << k;
+    }
+  }
+  EXPECT_LE((f.path.back().p_map_m - start.p_map_m).norm(), tolerance_m);
+}
+
 }  // namespace
 }  // namespace saflip

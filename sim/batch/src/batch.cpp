@@ -466,6 +466,10 @@ bool run_batch(const Spec& spec, const Options& options, json& rows, std::string
         row["failures"] = failures;
         row["metrics"] = to_json(r.metrics);
         row["clearance_min_m"] = m.mission.params.safety.clearance_min_m;
+        if (r.metrics.min_clearance_at_m.allFinite()) {
+          const Eigen::Vector3d& at = r.metrics.min_clearance_at_m;
+          row["min_clearance_at_m"] = {at.x(), at.y(), at.z()};
+        }
         row["gamma_h"] = m.mission.params.view.gamma_h;
         row["gamma_v"] = m.mission.params.view.gamma_v;
         row["wall_s"] = r.wall_s;

@@ -172,13 +172,16 @@ double coverage(const World& world, const CameraModel& cam, std::span<const core
   return static_cast<double>(seen) / static_cast<double>(samples.size());
 }
 
-double min_clearance(const World& world, std::span<const Eigen::Vector3d> path_m, double step_m,
-                     double search_radius_m) {
+double min_clearance(const World& world, std::span<const Eigen::Vector3d> path_m, double step_m, double search_radius_m,
+                     Eigen::Vector3d* at_m) {
   double best = std::numeric_limits<double>::infinity();
   auto probe = [&](const Eigen::Vector3d& p) {
     SurfacePoint sp;
-    if (world.nearest(p, std::min(best, search_radius_m), sp)) {
-      best = std::min(best, sp.distance_m);
+    if (world.nearest(p, std::min(best, search_radius_m), sp) && sp.distance_m < best) {
+      best = sp.distance_m;
+      if (at_m != nullptr) {
+        *at_m = p;
+      }
     }
   };
   if (path_m.size() == 1) {

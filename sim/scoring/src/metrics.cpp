@@ -18,6 +18,7 @@ void MissionMetrics::take(const FlightScore& s) {
   side_overlap = s.side_overlap;
   coverage = s.coverage;
   min_clearance_m = s.min_clearance_m;
+  min_clearance_at_m = s.min_clearance_at_m;
   path_length_m = s.path_length_m;
   returned_home = s.returned_home;
   captures = s.per_capture.size();

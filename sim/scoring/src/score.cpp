@@ -80,7 +80,7 @@ FlightScore score_flight(const World& world, const ScoringParams& prm, std::span
     poses.push_back(c.pose);
   }
   out.coverage = coverage(world, prm.camera, poses, roi_samples, prm.coverage_factor * prm.d_view_m);
-  out.min_clearance_m = min_clearance(world, true_path_m);
+  out.min_clearance_m = min_clearance(world, true_path_m, 0.25, 1000.0, &out.min_clearance_at_m);
   out.path_length_m = path_length(true_path_m);
   out.returned_home =
       true_path_m.size() >= 2 && (true_path_m.back() - true_path_m.front()).norm() <= prm.home_tolerance_m;

@@ -181,6 +181,7 @@ class Mission {
   std::int64_t hold_since_ns_ = 0;
   ViewPose hold_pose_{};
   ViewPose start_{};
+  double floor_z_m_ = 0.0;  // the route's lowest landmark height: no view step goes below it
   std::uint32_t landmark_ = 0;
   bool return_direct_ = false;
   Sweep sweep_ = Sweep::kNone;

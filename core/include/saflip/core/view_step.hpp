@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 
 #include "saflip/core/nearest_source.hpp"
 #include "saflip/core/planner_params.hpp"
@@ -100,12 +101,30 @@ struct SignRule {
   // The paper's rule (StepRule::kPaper): offsets nu_y.(W - x) and nu_z.(W - x), half-step gates,
   // none of the refinements above (vertical_phase, the depth and the directions are ignored).
   bool paper = false;
+  // No reference lower than this (map z; -inf = none). The LiDAR does not see the ground under
+  // the vehicle (a VLP-16 tilted 10 deg forward sees it no nearer than 2.1 x the height), so the
+  // clearance check cannot refuse a reference sinking toward it: the mission gives the lowest
+  // height the operator put in the route, which the view steps (a vertical switch overshooting
+  // by up to half a step, d_insp along a nu_x that points down at a toe) never go below. Ignored
+  // by the paper's rule.
+  double min_z_m = -std::numeric_limits<double>::infinity();
 
   static SignRule fixed_signs(int s_h, int s_v) {
-    return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0, false};
+    return SignRule{
+        Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0, false, -std::numeric_limits<double>::infinity()};
   }
   static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
-    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0, 0, 0, 0, false};
+    return SignRule{Kind::kTowardTarget,
+                    Signs{0, 0},
+                    target_map_m,
+                    locality_radius_m,
+                    false,
+                    0.0,
+                    0,
+                    0,
+                    0,
+                    false,
+                    -std::numeric_limits<double>::infinity()};
   }
   /// This rule after a step with signs `taken`: the directions and the phase it leaves behind.
   [[nodiscard]] SignRule after(const Signs& taken) const {

@@ -64,9 +64,10 @@ double coverage(const World& world, const CameraModel& cam, std::span<const core
                 std::span<const SurfaceSample> samples, double max_distance_m);
 
 /// Minimum distance from the path (a polyline, checked every step_m along each segment) to the
-/// true surface; +inf when nothing is within search_radius_m. No allocation.
+/// true surface; +inf when nothing is within search_radius_m. `at_m`, when given, gets the path
+/// point where the minimum is (unchanged when nothing is in range). No allocation.
 double min_clearance(const World& world, std::span<const Eigen::Vector3d> path_m, double step_m = 0.25,
-                     double search_radius_m = 1000.0);
+                     double search_radius_m = 1000.0, Eigen::Vector3d* at_m = nullptr);
 
 /// Length of the polyline in metres. No allocation, O(n).
 double path_length(std::span<const Eigen::Vector3d> path_m);

@@ -23,6 +23,8 @@ struct MissionMetrics {
   Stats side_overlap;
   double coverage = std::numeric_limits<double>::quiet_NaN();
   double min_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  // Where on the true path the clearance minimum is (batch tables; not in metrics.json).
+  Eigen::Vector3d min_clearance_at_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   int landmarks_reached = 0;
   int landmarks_total = 0;
   bool returned_home = false;

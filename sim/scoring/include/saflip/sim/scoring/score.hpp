@@ -4,6 +4,7 @@
 // length and return home. Host code: allocates; O(captures x image grid) casts; one thread.
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -39,6 +40,7 @@ struct FlightScore {
   Stats side_overlap;
   double coverage = 0.0;  // NaN when the ROI has no samples
   double min_clearance_m = 0.0;
+  Eigen::Vector3d min_clearance_at_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double path_length_m = 0.0;
   bool returned_home = false;
 };
