@@ -325,10 +325,17 @@ void Mission::plan_sweeps() {
   if (!(row_m > d_hov && std::abs(b.z() - a.z()) <= d_vov && along_m <= d_hov && std::abs(rise_m) > d_vov)) {
     return;
   }
-  auto n = static_cast<std::uint32_t>(std::min(std::ceil(std::abs(rise_m) / d_vov), double{kMaxRiseSteps}));
-  if (n % 2 == 0) {
-    ++n;  // odd: the last intermediate sweep ends at b's end, below (or above) c
-  }
+  // n odd (the last intermediate sweep ends at b's end, below or above c), at least 3, and the
+  // odd count whose spacing |rise|/n is nearest d_vov: the side overlap is 1 - spacing / footprint,
+  // so rounding up to the next odd count over-lapped a 10 m rise by 0.88 for gamma_V = 0.8 (5
+  // sweeps of 2 m) where 3 of 3.33 m give 0.80.
+  const double steps = std::abs(rise_m) / d_vov;
+  const double below = std::max(3.0, 2.0 * std::floor((steps - 1.0) / 2.0) + 1.0);
+  const double above = below + 2.0;
+  const double nearest =
+      std::abs(std::abs(rise_m) / below - d_vov) <= std::abs(std::abs(rise_m) / above - d_vov) ? below : above;
+  static_assert(kMaxRiseSteps % 2 == 1);
+  auto n = static_cast<std::uint32_t>(std::min(nearest, double{kMaxRiseSteps}));
   rise_steps_ = n;
   sweep_targets_ = 2 * (n - 1);
   // The view step climbs a whole d_vov: for climbs of |rise|/n (<= d_vov) the leg flies with the

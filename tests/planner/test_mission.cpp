@@ -60,9 +60,10 @@ TEST(Mission,
   EXPECT_EQ(f.events.back().reason, EventReason::kReturnComplete);
   EXPECT_EQ(test::count_events(f, EventReason::kFirstLandmarkReached), 1);
   EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);
-  // Between the rows (10 m apart, d_vov = 3.3 m at d_view) the rise is split into 5 steps of 2 m:
-  // 4 intermediate sweeps, so 5 vertical switches (DESIGN 4.4, the boustrophedon).
-  EXPECT_EQ(test::count_events(f, EventReason::kVerticalSwitch, MissionState::kInspect), 5);
+  // Between the rows (10 m apart, d_vov = 3.31 m at d_view) the rise is split into the odd count
+  // of steps nearest d_vov, 3 of 3.33 m: 2 intermediate sweeps, so 3 vertical switches (DESIGN
+  // 4.4, the boustrophedon).
+  EXPECT_EQ(test::count_events(f, EventReason::kVerticalSwitch, MissionState::kInspect), 3);
   EXPECT_EQ(test::count_events(f, EventReason::kAllLandmarksReached), 1);
   EXPECT_EQ(test::count_events(f, EventReason::kNoSurface), 0);
   EXPECT_EQ(test::count_events(f, EventReason::kSafetyVeto), 0);
@@ -121,12 +122,13 @@ TEST(Mission, GivenTwoRowsFarApart_WhenFlown_ThenSweepsBackAndForthOneVerticalSt
       sweep_z.push_back(b.p_map_m.z());
     }
   }
-  // 17 m in steps of at most d_vov = 3.31 m: n = 7 (odd), 6 intermediate sweeps, 8 in all.
-  const double d_vov = 2.0 * std::tan(45.0 * kDeg / 2.0) * 20.0 * 0.2;
-  ASSERT_EQ(sweep_z.size(), 8U);
+  // 17 m in the odd count of steps nearest d_vov = 3.31 m: n = 5 of 3.4 m (7 of 2.43 m would
+  // overlap by 0.85), 4 intermediate sweeps, 6 in all, each pair overlapping by gamma_V within 0.05.
+  const double footprint_m = 2.0 * std::tan(45.0 * kDeg / 2.0) * 20.0;
+  ASSERT_EQ(sweep_z.size(), 6U);
   for (std::size_t k = 1; k < sweep_z.size(); ++k) {
-    EXPECT_NEAR(sweep_z[k - 1] - sweep_z[k], 17.0 / 7.0, 0.3) << k;
-    EXPECT_LE(sweep_z[k - 1] - sweep_z[k], d_vov) << k;
+    EXPECT_NEAR(sweep_z[k - 1] - sweep_z[k], 17.0 / 5.0, 0.3) << k;
+    EXPECT_NEAR(1.0 - (sweep_z[k - 1] - sweep_z[k]) / footprint_m, 0.8, 0.05) << k;
   }
   // Every sweep spans the rows' extent, the landmarks bounding it (within a horizontal step).
   const double d_hov = 2.0 * std::tan(69.4 * kDeg / 2.0) * 20.0 * 0.2;
