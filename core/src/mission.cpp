@@ -326,16 +326,15 @@ void Mission::plan_sweeps() {
     return;
   }
   // n odd (the last intermediate sweep ends at b's end, below or above c), at least 3, and the
-  // odd count whose spacing |rise|/n is nearest d_vov: the side overlap is 1 - spacing / footprint,
-  // so rounding up to the next odd count over-lapped a 10 m rise by 0.88 for gamma_V = 0.8 (5
-  // sweeps of 2 m) where 3 of 3.33 m give 0.80.
-  const double steps = std::abs(rise_m) / d_vov;
-  const double below = std::max(3.0, 2.0 * std::floor((steps - 1.0) / 2.0) + 1.0);
-  const double above = below + 2.0;
-  const double nearest =
-      std::abs(std::abs(rise_m) / below - d_vov) <= std::abs(std::abs(rise_m) / above - d_vov) ? below : above;
+  // fewest sweeps whose spacing |rise|/n loses at most 0.01 of side overlap against gamma_V
+  // (overlap is 1 - spacing / footprint). Strictly "at most d_vov" rounded a 10 m rise up to 5
+  // sweeps of 2 m (0.88 measured against gamma_V 0.8) for 3.33 m against 3.31; on the pits'
+  // leaning faces the measured overlap is below the planned one, so the slack stays small.
+  const double footprint_m = 2.0 * std::tan(params_.view.vfov_rad / 2.0) * params_.view.d_view_m;
+  const double steps = std::ceil(std::abs(rise_m) / (d_vov + 0.01 * footprint_m));
+  const double odd = std::max(3.0, std::fmod(steps, 2.0) == 0.0 ? steps + 1.0 : steps);
   static_assert(kMaxRiseSteps % 2 == 1);
-  auto n = static_cast<std::uint32_t>(std::min(nearest, double{kMaxRiseSteps}));
+  auto n = static_cast<std::uint32_t>(std::min(odd, double{kMaxRiseSteps}));
   rise_steps_ = n;
   sweep_targets_ = 2 * (n - 1);
   // The view step climbs a whole d_vov: for climbs of |rise|/n (<= d_vov) the leg flies with the

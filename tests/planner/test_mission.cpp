@@ -60,9 +60,9 @@ TEST(Mission,
   EXPECT_EQ(f.events.back().reason, EventReason::kReturnComplete);
   EXPECT_EQ(test::count_events(f, EventReason::kFirstLandmarkReached), 1);
   EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);
-  // Between the rows (10 m apart, d_vov = 3.31 m at d_view) the rise is split into the odd count
-  // of steps nearest d_vov, 3 of 3.33 m: 2 intermediate sweeps, so 3 vertical switches (DESIGN
-  // 4.4, the boustrophedon).
+  // Between the rows (10 m apart, d_vov = 3.31 m at d_view) the rise is split into the fewest odd
+  // steps losing at most 0.01 of overlap, 3 of 3.33 m: 2 intermediate sweeps, so 3 vertical
+  // switches (DESIGN 4.4, the boustrophedon).
   EXPECT_EQ(test::count_events(f, EventReason::kVerticalSwitch, MissionState::kInspect), 3);
   EXPECT_EQ(test::count_events(f, EventReason::kAllLandmarksReached), 1);
   EXPECT_EQ(test::count_events(f, EventReason::kNoSurface), 0);
@@ -122,8 +122,8 @@ TEST(Mission, GivenTwoRowsFarApart_WhenFlown_ThenSweepsBackAndForthOneVerticalSt
       sweep_z.push_back(b.p_map_m.z());
     }
   }
-  // 17 m in the odd count of steps nearest d_vov = 3.31 m: n = 5 of 3.4 m (7 of 2.43 m would
-  // overlap by 0.85), 4 intermediate sweeps, 6 in all, each pair overlapping by gamma_V within 0.05.
+  // 17 m in the fewest odd steps losing at most 0.01 of overlap against d_vov = 3.31 m: n = 5 of
+  // 3.4 m (0.795), 4 intermediate sweeps, 6 in all, each pair overlapping by gamma_V within 0.05.
   const double footprint_m = 2.0 * std::tan(45.0 * kDeg / 2.0) * 20.0;
   ASSERT_EQ(sweep_z.size(), 6U);
   for (std::size_t k = 1; k < sweep_z.size(); ++k) {
