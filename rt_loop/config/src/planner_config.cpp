@@ -58,7 +58,7 @@ bool read_filter(Reader& r, const YAML::Node& root, core::FilterParams& f) {
   }
   if (!r.map_keys(n, "filter",
                   {"mode", "margin_deg", "range_min_m", "range_max_m", "ground_band_m", "floor_slope_deg",
-                   "floor_min_below_m"})) {
+                   "floor_min_below_m", "deskew"})) {
     return false;
   }
   std::string mode = f.mode == core::FilterMode::kNone ? "none" : "cone";
@@ -70,7 +70,8 @@ bool read_filter(Reader& r, const YAML::Node& root, core::FilterParams& f) {
                   r.number(n, "range_max_m", "filter", Range{0.0, 1e4, true, false}, f.range_max_m) &&
                   r.number(n, "ground_band_m", "filter", Range{0.0, 1e4}, f.ground_band_m) &&
                   r.number(n, "floor_slope_deg", "filter", Range{0.0, 90.0, false, true}, floor_deg) &&
-                  r.number(n, "floor_min_below_m", "filter", Range{0.0, 1e3}, f.floor_min_below_m);
+                  r.number(n, "floor_min_below_m", "filter", Range{0.0, 1e3}, f.floor_min_below_m) &&
+                  r.boolean(n, "deskew", "filter", f.deskew);
   f.floor_slope_max_rad = core::deg_to_rad(floor_deg);
   f.mode = mode == "none" ? core::FilterMode::kNone : core::FilterMode::kCone;
   f.margin_rad = core::deg_to_rad(margin_deg);

@@ -80,6 +80,11 @@ struct FilterParams {
   // are 55-80 deg, floors and berms a few degrees: 30 deg leaves room for 0.5 m roughness on both.
   double floor_slope_max_rad = deg_to_rad(30.0);
   double floor_min_below_m = 1.0;
+  // Move every point of a scan to one time with the IMU's rate and the pose's velocity before
+  // the scan is processed (core/scan_deskew.hpp; done by the flight cycle, not by the planner).
+  // On by default: the IMU is there for it; off gives the raw sweep (a vehicle without an IMU
+  // for saflip, `imu: none`, is never deskewed).
+  bool deskew = true;
 };
 
 /// What the mission does when no point of the surface of interest is left (DESIGN 4.3, 4.4).
