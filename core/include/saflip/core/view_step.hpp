@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 
 #include "saflip/core/nearest_source.hpp"
 #include "saflip/core/planner_params.hpp"
@@ -63,6 +64,10 @@ struct SurfaceFrame {
 /// orthogonal to nu_x and normalised; if that too is degenerate, any horizontal unit vector is used).
 StepStatus surface_frame(const NearestSource& surface, const Eigen::Vector3d& x_map_m,
                          const Eigen::Vector3d& fallback_nu_y, SurfaceFrame& out);
+/// The paper's steps 1-2: nu_y = up x nu_x unnormalised (|nu_y| = cos(elevation of nu_x)), nu_z =
+/// nu_x x nu_y; the fallback only where up x nu_x vanishes below 1e-3 (DESIGN 4.1).
+StepStatus surface_frame_paper(const NearestSource& surface, const Eigen::Vector3d& x_map_m,
+                               const Eigen::Vector3d& fallback_nu_y, SurfaceFrame& out);
 
 /// How the mission chooses the signs (DESIGN 4.4).
 struct SignRule {
@@ -93,12 +98,33 @@ struct SignRule {
   // side its offset is on flips with every jitter of nu_x: there the sweep carries on the way it
   // came (the simulated building corner stepped back and forth twice before turning without it).
   int sweep_h = 0;
+  // The paper's rule (StepRule::kPaper): offsets nu_y.(W - x) and nu_z.(W - x), half-step gates,
+  // none of the refinements above (vertical_phase, the depth and the directions are ignored).
+  bool paper = false;
+  // No reference lower than this (map z; -inf = none). The LiDAR does not see the ground under
+  // the vehicle (a VLP-16 tilted 10 deg forward sees it no nearer than 2.1 x the height), so the
+  // clearance check cannot refuse a reference sinking toward it: the mission gives the lowest
+  // height the operator put in the route, which the view steps (a vertical switch overshooting
+  // by up to half a step, d_insp along a nu_x that points down at a toe) never go below. Ignored
+  // by the paper's rule.
+  double min_z_m = -std::numeric_limits<double>::infinity();
 
   static SignRule fixed_signs(int s_h, int s_v) {
-    return SignRule{Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0};
+    return SignRule{
+        Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0, false, -std::numeric_limits<double>::infinity()};
   }
   static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
-    return SignRule{Kind::kTowardTarget, Signs{0, 0}, target_map_m, locality_radius_m, false, 0.0, 0, 0, 0};
+    return SignRule{Kind::kTowardTarget,
+                    Signs{0, 0},
+                    target_map_m,
+                    locality_radius_m,
+                    false,
+                    0.0,
+                    0,
+                    0,
+                    0,
+                    false,
+                    -std::numeric_limits<double>::infinity()};
   }
   /// This rule after a step with signs `taken`: the directions and the phase it leaves behind.
   [[nodiscard]] SignRule after(const Signs& taken) const {
