@@ -49,8 +49,8 @@ TEST(CameraMission, GivenACameraFile_WhenLoadingAMission_ThenThePlannerFliesTheR
   ASSERT_TRUE(saflip::camera::parse_camera_file(kCamera, "cam.yaml", file, error)) << error;
   const auto& k = file.intrinsics;
   const std::array<double, 4> kk{k.fx, k.fy, k.cx, k.cy};
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.55, 0.42, 1),
-                                  Eigen::Vector3d(-0.6, 0.1, 1), Eigen::Vector3d(0.3, -0.45, 1)}) {
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.55, 0.42, 1),
+                                   Eigen::Vector3d(-0.6, 0.1, 1), Eigen::Vector3d(0.3, -0.45, 1)}) {
     double u = 0.0;
     double v = 0.0;
     ASSERT_TRUE(saflip::camera::project(k.model, kk.data(), k.dist.data(), p.data(), u, v));
