@@ -61,6 +61,13 @@ class PlanCli : public ::testing::Test {
     test::write_bytes(f, bytes);
     return f;
   }
+  // The exact-figure tests check DESIGN 4.1's equations, so they turn saflip's two refinements off
+  // (face span, distance at the reference: on by default, they move x_ref by millimetres here).
+  std::string paper_params(const std::string& extra_planner_keys = "") {
+    const std::string f = dir.file("paper_step.yaml");
+    std::ofstream(f) << "version: 1\nplanner: {face_span_m: 0, distance_at_ref: false" << extra_planner_keys << "}\n";
+    return " --params " + quote(f);
+  }
 };
 
 TEST_F(PlanCli, GivenWall25mAheadInEveryFormat_WhenPlanningJson_ThenNearestAndHorizonWithTheIssuesKeys) {
@@ -68,7 +75,8 @@ TEST_F(PlanCli, GivenWall25mAheadInEveryFormat_WhenPlanningJson_ThenNearestAndHo
   for (const std::string& f : {wall("a.ply", test::ply_ascii(pts)), wall("b.ply", test::ply_binary(pts, false)),
                                wall("c.ply", test::ply_binary(pts, true)), wall("d.pcd", test::pcd_ascii(pts)),
                                wall("e.pcd", test::pcd_binary(pts))}) {
-    const nlohmann::json j = json_of(saflip_plan(dir, "--cloud " + quote(f) + " --pose 0,0,0,0 --json"));
+    const nlohmann::json j =
+        json_of(saflip_plan(dir, "--cloud " + quote(f) + " --pose 0,0,0,0 --json" + paper_params()));
     ASSERT_TRUE(j.is_object()) << f;
     EXPECT_EQ(j.size(), 3U);
     EXPECT_EQ(j["status"], "ok") << f;
@@ -94,14 +102,13 @@ TEST_F(PlanCli, GivenWall25mAheadInEveryFormat_WhenPlanningJson_ThenNearestAndHo
 TEST_F(PlanCli, GivenFlags_WhenPlanning_ThenHorizonSignsFilterAndParamsApply) {
   const std::string f = wall("w.ply", test::ply_binary(test::wall_25m_points(), false));
   const auto base = "--cloud " + quote(f) + " --pose=-5,0,0,0 --json ";
-  nlohmann::json j = json_of(saflip_plan(dir, base + "--horizon 2 --lateral-sign -1 --vertical-sign 1"));
+  nlohmann::json j =
+      json_of(saflip_plan(dir, base + "--horizon 2 --lateral-sign -1 --vertical-sign 1" + paper_params()));
   ASSERT_EQ(j["horizon"].size(), 2U);
   EXPECT_LT(j["horizon"][0]["y"].get<double>(), -1.0);
   EXPECT_GT(j["horizon"][0]["z"].get<double>(), 1.0);
   EXPECT_NEAR(j["horizon"][0]["x"].get<double>(), 5.0, 1e-9);  // 30 m away: d_insp = 10
-  const std::string params = dir.file("p.yaml");
-  std::ofstream(params) << "version: 1\nplanner: {d_view_m: 10, horizon: 3}\n";
-  j = json_of(saflip_plan(dir, base + "--params " + quote(params) + " --lateral-sign 0"));
+  j = json_of(saflip_plan(dir, base + "--lateral-sign 0" + paper_params(", d_view_m: 10, horizon: 3")));
   ASSERT_EQ(j["horizon"].size(), 3U);
   EXPECT_NEAR(j["horizon"][0]["x"].get<double>(), 15.0, 1e-9);
   EXPECT_NEAR(j["horizon"][0]["d_insp"].get<double>(), 20.0, 1e-9);
