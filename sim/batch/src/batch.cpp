@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "saflip/config/yaml_reader.hpp"
+#include "saflip/sim/report/svg.hpp"
 #include "saflip/sim/run/sim_runner.hpp"
 
 namespace saflip::sim::batch {
@@ -189,29 +190,6 @@ void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std
   }
 }
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (const char c : s) {
-    switch (c) {
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '&':
-        o += "&amp;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-
 // How far a run is from passing, for "worst runs": failed bars first, then the worst margins.
 double badness(const json& row) {
   const json& m = row["metrics"];
@@ -246,10 +224,10 @@ std::string summary_html(const std::string& name, const json& rows) {
   int total = 0;
   int passed = 0;
   std::ostringstream h;
-  h << "<!doctype html><html><head><meta charset=\"utf-8\"><title>saflip batch " << html_escape(name)
+  h << "<!doctype html><html><head><meta charset=\"utf-8\"><title>saflip batch " << svg::escape(name)
     << "</title><style>body{font-family:sans-serif}td,th{padding:2px 8px;border-bottom:1px solid #ddd}"
        ".fail{color:#b00}</style></head><body><h1>saflip sim batch: "
-    << html_escape(name) << "</h1><h2>Pass rate per scenario</h2><table><tr><th>scenario</th><th>what</th><th>runs</th>"
+    << svg::escape(name) << "</h1><h2>Pass rate per scenario</h2><table><tr><th>scenario</th><th>what</th><th>runs</th>"
     << "<th>pass</th><th>rate</th><th>failed bars (runs)</th></tr>";
   for (const auto& [scenario, t] : by) {
     total += t.runs;
@@ -260,8 +238,8 @@ std::string summary_html(const std::string& name, const json& rows) {
     }
     char rate[32];
     std::snprintf(rate, sizeof rate, "%.0f %%", 100.0 * t.pass / std::max(t.runs, 1));
-    h << "<tr><td>" << html_escape(scenario) << "</td><td>" << html_escape(t.description) << "</td><td>" << t.runs
-      << "</td><td>" << t.pass << "</td><td>" << rate << "</td><td class=\"fail\">" << html_escape(why) << "</td></tr>";
+    h << "<tr><td>" << svg::escape(scenario) << "</td><td>" << svg::escape(t.description) << "</td><td>" << t.runs
+      << "</td><td>" << t.pass << "</td><td>" << rate << "</td><td class=\"fail\">" << svg::escape(why) << "</td></tr>";
   }
   char all[64];
   std::snprintf(all, sizeof all, "%d of %d runs pass (%.1f %%)", passed, total, 100.0 * passed / std::max(total, 1));
@@ -280,8 +258,8 @@ std::string summary_html(const std::string& name, const json& rows) {
     const std::string run = r["scenario"].get<std::string>() + " seed " + std::to_string(r["seed"].get<int>());
     const std::string report = r.value("report", "");
     h << "<tr><td>"
-      << (report.empty() ? html_escape(run) : "<a href=\"" + html_escape(report) + "\">" + html_escape(run) + "</a>")
-      << "</td><td class=\"fail\">" << html_escape(why.empty() ? "passes" : why) << "</td></tr>";
+      << (report.empty() ? svg::escape(run) : "<a href=\"" + svg::escape(report) + "\">" + svg::escape(run) + "</a>")
+      << "</td><td class=\"fail\">" << svg::escape(why.empty() ? "passes" : why) << "</td></tr>";
   }
   h << "</table><p>Every row with every metric: <a href=\"batch.csv\">batch.csv</a>, "
        "<a href=\"batch.json\">batch.json</a>.</p></body></html>\n";
