@@ -96,17 +96,14 @@ saflip_add_hil_test(NAME hil_socketcan_driver SCENARIO ${s}/socketcan_driver.sh 
 # Whole missions (issue 11): the real saflip-fw against `saflip sim serve` (simulated VLP-16 over
 # UDP, the DroneCAN IMU on the vcan, PX4 or ArduPilot at the MAVLink link, the camera), scored from
 # ground truth. Real time (saflip-fw paces itself on CLOCK_MONOTONIC): a trimmed plane_wall, about
-# 45 s of flight, 60-75 s per test. Labels hil and hil_mission; all but the IN_CI ones also
-# hil_long, which CI's test preset leaves out: the whole set flies for about 12 minutes, more than
-# CI's budget has, so CI flies plane_wall with PX4 and `ctest --test-dir build/ci -L hil_mission` flies all.
+# 72 s of flight, 65-90 s per test; the set flies for about 15 minutes. Labels hil and
+# hil_mission. They take about a third of one core (two processes inside one UML guest), so CI
+# (.ci/run) flies them at normal priority beside the CPU-bound tests and cross builds, which it
+# runs niced: the flights keep their pace and the build uses the cycles real time leaves idle.
 # saflip_add_hil_mission(NAME <test> AUTOPILOT px4|ardupilot CASE <case> [MISSION name] [TIMEOUT s]
-#                        [IN_CI] [SERVE_ARGS ...]); MISSION defaults to plane_wall_short (missions/<name>.yaml).
+#                        [SERVE_ARGS ...]); MISSION defaults to plane_wall_short (missions/<name>.yaml).
 function(saflip_add_hil_mission)
-  cmake_parse_arguments(ARG "IN_CI" "NAME;AUTOPILOT;CASE;MISSION;TIMEOUT" "SERVE_ARGS" ${ARGN})
-  set(labels hil_mission)
-  if(NOT ARG_IN_CI)
-    list(APPEND labels hil_long)
-  endif()
+  cmake_parse_arguments(ARG "" "NAME;AUTOPILOT;CASE;MISSION;TIMEOUT" "SERVE_ARGS" ${ARGN})
   if(NOT ARG_MISSION)
     set(ARG_MISSION plane_wall_short)
   endif()
@@ -116,11 +113,11 @@ function(saflip_add_hil_mission)
   saflip_add_hil_test(NAME ${ARG_NAME} SCENARIO ${s}/fw_mission.sh
     ARGS ${SAFLIP_HIL_SAFLIP} ${SAFLIP_HIL_FW} ${CMAKE_CURRENT_SOURCE_DIR}/missions/${ARG_MISSION}.yaml
          ${ARG_AUTOPILOT} ${CMAKE_CURRENT_SOURCE_DIR}/mission_check.py ${ARG_CASE} ${ARG_SERVE_ARGS}
-    TIMEOUT ${ARG_TIMEOUT} SERIAL LABELS ${labels})
+    TIMEOUT ${ARG_TIMEOUT} SERIAL LABELS hil_mission)
 endfunction()
-saflip_add_hil_mission(NAME hil_mission_plane_wall_px4 AUTOPILOT px4 CASE full IN_CI)
+saflip_add_hil_mission(NAME hil_mission_plane_wall_px4 AUTOPILOT px4 CASE full)
 saflip_add_hil_mission(NAME hil_mission_plane_wall_ardupilot AUTOPILOT ardupilot CASE full)
-# Around a building's corner (126 s of flight): the longest; the lead's call whether CI runs it.
+# Around a building's corner (126 s of flight): the longest.
 saflip_add_hil_mission(NAME hil_mission_building_corner_px4 AUTOPILOT px4 CASE full MISSION building_corner_short
   TIMEOUT 200)
 # Faults, each its own flight (times in seconds after the firmware got control; the first

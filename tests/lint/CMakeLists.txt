@@ -31,7 +31,8 @@ if(SAFLIP_CLANG_TIDY)
                      -DROOT=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR} "-DDIRS=${SAFLIP_CLANG_TIDY_DIRS}"
                      -DJOBS=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/clang_tidy_check.cmake)
     # Two clang-tidy processes: ctest counts both against its -j, so nothing else runs beside them.
-    set_tests_properties(lint.clang_tidy PROPERTIES LABELS lint TIMEOUT 2400 PROCESSORS 2)
+    # COST: started first on a fresh machine (no cost data), where nothing else can fill its tail.
+    set_tests_properties(lint.clang_tidy PROPERTIES LABELS lint TIMEOUT 2400 PROCESSORS 2 COST 300)
   endif()
 endif()
 

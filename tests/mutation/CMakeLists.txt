@@ -9,8 +9,10 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_mutations.py
                    --source ${PROJECT_SOURCE_DIR} --work ${PROJECT_BINARY_DIR}/mutation
                    --compiler ${CMAKE_CXX_COMPILER} --shared-data ${SAFLIP_SHARED_DATA})
-  # The build inside uses 2 jobs: ctest counts them, so at most one other test runs beside it.
-  set_tests_properties(mutation.check PROPERTIES LABELS mutation TIMEOUT 1500 PROCESSORS 2)
+  # One processor: only its first build (about a minute of its 3-4) runs 2 jobs; then it rebuilds
+  # one file and runs one test at a time, so reserving 2 would leave a core idle for minutes.
+  # COST starts it first on a fresh machine (no cost data yet), so its length is not the tail.
+  set_tests_properties(mutation.check PROPERTIES LABELS mutation TIMEOUT 1500 PROCESSORS 1 COST 400)
   # Cheap and always: every mutation's text is still in the code (a refactor names the entry).
   add_test(NAME mutation.texts_found
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_mutations.py
