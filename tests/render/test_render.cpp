@@ -6,11 +6,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "saflip/sim/reconstruct/cloud_score.hpp"
 #include "saflip/sim/reconstruct/colmap_model.hpp"
 #include "saflip/sim/reconstruct/process.hpp"
+#include "saflip/sim/reconstruct/reconstruct.hpp"
 #include "saflip/sim/render/capture_set.hpp"
 #include "saflip/sim/render/png_io.hpp"
 #include "saflip/sim/render/renderer.hpp"
@@ -285,6 +287,17 @@ TEST(CloudScore, GivenCamerasMovedByASimilarityWhenAlignedThenTheTransformIsReco
   EXPECT_FALSE(align_cameras(std::span(model).first(2), std::span(truth).first(2), a));
 }
 
+TEST(Reconstruct, GivenEachStagesProgressLineWhenCheckedThenItIsShown) {
+  // One line per stage as COLMAP 3.8 prints it; the sequential matcher's runs for most of a large
+  // mission's reconstruction (24 minutes of 80 captures on two busy cores).
+  for (const char* line : {"Processed file [1/80]", "Matching block [1/2, 1/2]", "Matching image [1/80] in 26.154s",
+                           "Registering image #39 (13)", "Triangulating image #5 (4)"}) {
+    EXPECT_TRUE(is_colmap_progress_line(line)) << line;
+  }
+  EXPECT_FALSE(is_colmap_progress_line("  Features:       9354"));
+  EXPECT_FALSE(is_colmap_progress_line("Elapsed time: 24.058 [minutes]"));
+}
+
 TEST(Process, GivenAProgramWhenRunThenItsExitCodeAndOutputAreKept) {
   const std::string log = std::string(SAFLIP_TEST_OUTPUT_DIR) + "/process.log";
   std::filesystem::remove(log);
@@ -296,6 +309,20 @@ TEST(Process, GivenAProgramWhenRunThenItsExitCodeAndOutputAreKept) {
   ASSERT_TRUE(r.started) << error;
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(lines, (std::vector<std::string>{"first", "second"}));
+  // Each line is in the log by the time it is reported, not only when the program exits: a
+  // stage's log can be followed while COLMAP runs for minutes. (The lines are sums, so that the
+  // command written at the top of the log does not contain them.)
+  std::vector<bool> in_log;
+  const ProcessResult slow = run_process(
+      {"sh", "-c", "echo $((20 + 22)); sleep 0.2; echo $((50 + 8))"}, log,
+      [&](const std::string& l) {
+        std::ifstream in(log);
+        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        in_log.push_back(text.find(l) != std::string::npos);
+      },
+      error);
+  ASSERT_TRUE(slow.started) << error;
+  EXPECT_EQ(in_log, (std::vector<bool>{true, true}));
   const ProcessResult missing = run_process({"saflip-no-such-program"}, log, {}, error);
   EXPECT_FALSE(missing.started);
   EXPECT_NE(error.find("saflip-no-such-program"), std::string::npos);

@@ -79,6 +79,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
       break;
     }
     log.write(buf, n);
+    log.flush();  // a stage runs for minutes: its log is readable (tail -f) while it runs, not at its end
     pending.append(buf, static_cast<std::size_t>(n));
     std::size_t nl = 0;
     while ((nl = pending.find_first_of("\r\n")) != std::string::npos) {

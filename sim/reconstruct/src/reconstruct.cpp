@@ -57,11 +57,7 @@ bool colmap(const Paths& p, const ReconstructOptions& o, const std::string& stag
   args.insert(args.begin(), o.colmap);
   const std::string log = p.logs + "/" + stage + ".log";
   const auto on_line = [&](const std::string& line) {
-    // COLMAP's progress lines: files processed, matching blocks, images registered.
-    if (o.progress &&
-        (line.find("Processed file") != std::string::npos || line.find("Matching block") != std::string::npos ||
-         line.find("Registering image") != std::string::npos ||
-         line.find("Triangulating image") != std::string::npos)) {
+    if (o.progress && is_colmap_progress_line(line)) {
       o.progress("    " + stage + ": " + line);
     }
   };
@@ -201,6 +197,18 @@ bool best_model(const Paths& p, const ReconstructOptions& o, const std::string& 
 }
 
 }  // namespace
+
+bool is_colmap_progress_line(const std::string& line) {
+  // Files processed (features), matching blocks (exhaustive) or images (sequential, spatial),
+  // images registered (mapper) or triangulated (known poses).
+  for (const char* key :
+       {"Processed file", "Matching block", "Matching image", "Registering image", "Triangulating image"}) {
+    if (line.find(key) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
 
 ReconstructStatus reconstruct(const std::string& mission_dir, const ReconstructOptions& o, ReconstructSummary& summary,
                               std::string& error) {

@@ -56,6 +56,10 @@ enum class ReconstructStatus : std::uint8_t {
   kFailed,    // COLMAP or a file write failed
 };
 
+/// Whether a line of COLMAP's output is one of its progress lines (shown while a stage runs), in
+/// every stage: features, exhaustive or sequential matching, the mapper, the triangulator.
+bool is_colmap_progress_line(const std::string& line);
+
 /// Runs (or resumes) the reconstruction of the mission output folder `mission_dir`. Otherwise a
 /// message naming the file, or the COLMAP stage (and its log) that failed.
 ReconstructStatus reconstruct(const std::string& mission_dir, const ReconstructOptions& options,
