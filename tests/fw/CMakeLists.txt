@@ -12,6 +12,12 @@ add_test(NAME fw.check.example
 add_test(NAME fw.check.example_with_sim_mission
          COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
                  "-DEXTRA=--mission;${PROJECT_SOURCE_DIR}/sim/missions/demo_pit.yaml" -DEXPECT_RC=0 -P ${fw_check})
+# A mission whose route is a QGroundControl plan beside it (resolved from the mission's folder).
+add_test(NAME fw.check.example_with_qgc_mission
+         COMMAND ${CMAKE_COMMAND} "-DSAFLIP_FW=${fw_cmd}" -DCONFIG=${PROJECT_SOURCE_DIR}/deploy/saflip.yaml
+                 "-DEXTRA=--mission;${PROJECT_SOURCE_DIR}/sim/missions/plane_wall_qgc.yaml"
+                 "-DOUT_NEEDLE=plane_wall_qgc.yaml: 4 waypoints" -DEXPECT_RC=0 -P ${fw_check})
+set_tests_properties(fw.check.example_with_qgc_mission PROPERTIES LABELS "fw;unit")
 file(GLOB bad_configs ${CMAKE_CURRENT_SOURCE_DIR}/bad/*.yaml)
 foreach(config ${bad_configs})
   get_filename_component(name ${config} NAME_WE)

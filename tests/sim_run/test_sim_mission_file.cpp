@@ -97,4 +97,23 @@ TEST(SimMissionFile, GivenMissingFile_WhenLoaded_ThenPathNamed) {
   EXPECT_NE(error.find("/nonexistent/dir/m.yaml"), std::string::npos);
 }
 
+// The route drawn in QGroundControl (sim/missions/plane_wall_qgc.yaml, issue 14 section 7) is
+// plane_wall's: the same landmarks within 1 cm, and the rest of the mission unchanged.
+TEST(SimMissionFile, GivenPlaneWallDrawnInQgc_WhenLoaded_ThenPlaneWallsWaypointsWithinOneCentimetre) {
+  const std::string dir = std::string(SAFLIP_SOURCE_DIR) + "/sim/missions/";
+  saflip::sim::SimMission enu;
+  saflip::sim::SimMission qgc;
+  std::string error;
+  ASSERT_TRUE(saflip::sim::load_sim_mission(dir + "plane_wall.yaml", enu, error)) << error;
+  ASSERT_TRUE(saflip::sim::load_sim_mission(dir + "plane_wall_qgc.yaml", qgc, error)) << error;
+  ASSERT_EQ(qgc.mission.route.count, enu.mission.route.count);
+  for (std::uint32_t i = 0; i < enu.mission.route.count; ++i) {
+    EXPECT_LT((qgc.mission.route.waypoints_map_m[i] - enu.mission.route.waypoints_map_m[i]).norm(), 0.01) << i;
+  }
+  EXPECT_EQ(qgc.start.p_map_m, enu.start.p_map_m);
+  EXPECT_EQ(qgc.mission.params.safety.geofence.vertex_count, enu.mission.params.safety.geofence.vertex_count);
+  EXPECT_EQ(qgc.mission.params.view.d_view_m, enu.mission.params.view.d_view_m);
+  EXPECT_EQ(qgc.world.kind, enu.world.kind);
+}
+
 }  // namespace

@@ -1,9 +1,11 @@
 #include "saflip/config/planner_config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "saflip/config/qgc_plan.hpp"
 #include "saflip/config/yaml_reader.hpp"
 
 namespace saflip::config {
@@ -153,9 +155,61 @@ bool read_geofence(Reader& r, const YAML::Node& root, core::Geofence& g) {
   return true;
 }
 
-bool read_waypoints(Reader& r, const YAML::Node& root, bool required, core::MissionRoute& route) {
+// `waypoints: {qgc_plan: FILE, origin: {lat_deg, lon_deg, alt_amsl_m}}`: the route drawn in
+// QGroundControl, mapped to map about the origin (qgc_plan.hpp). FILE is relative to the mission file.
+bool read_qgc_waypoints(Reader& r, const YAML::Node& n, const std::string& base_dir, core::MissionRoute& route) {
+  if (!r.map_keys(n, "waypoints", {"qgc_plan", "origin"})) {
+    return false;
+  }
+  const YAML::Node plan = n["qgc_plan"];
+  if (!plan) {
+    return r.fail_missing(n, "waypoints.qgc_plan", "the path of a QGroundControl .plan file");
+  }
+  if (!plan.IsScalar() || plan.Scalar().empty()) {
+    return r.fail(plan, "waypoints.qgc_plan",
+                  "expected the path of a QGroundControl .plan file, got " + Reader::describe(plan));
+  }
+  const YAML::Node o = n["origin"];
+  if (!o) {
+    return r.fail_missing(n, "waypoints.origin",
+                          "{lat_deg, lon_deg, alt_amsl_m}: where map's (0, 0, 0) is, the autopilot's EKF origin");
+  }
+  if (!r.map_keys(o, "waypoints.origin", {"lat_deg", "lon_deg", "alt_amsl_m"})) {
+    return false;
+  }
+  for (const char* key : {"lat_deg", "lon_deg", "alt_amsl_m"}) {
+    if (!o[key]) {
+      return r.fail_missing(o, std::string("waypoints.origin.") + key, "a number (the origin needs all three)");
+    }
+  }
+  double lat_deg = 0.0;
+  double lon_deg = 0.0;
+  config::Geodetic origin;
+  if (!r.number(o, "lat_deg", "waypoints.origin", Range{-90.0, 90.0}, lat_deg) ||
+      !r.number(o, "lon_deg", "waypoints.origin", Range{-180.0, 180.0}, lon_deg) ||
+      !r.number(o, "alt_amsl_m", "waypoints.origin", Range{-2000.0, 10000.0}, origin.h_m)) {
+    return false;
+  }
+  origin.lat_rad = core::deg_to_rad(lat_deg);
+  origin.lon_rad = core::deg_to_rad(lon_deg);
+  const std::filesystem::path file(plan.Scalar());
+  const std::string path =
+      file.is_absolute() || base_dir.empty() ? file.string() : (std::filesystem::path(base_dir) / file).string();
+  std::string error;
+  if (!load_qgc_plan(path, origin, route, error)) {
+    return r.fail(plan, "waypoints.qgc_plan", error);
+  }
+  return true;
+}
+
+bool read_waypoints(Reader& r, const YAML::Node& root, bool required, const std::string& base_dir,
+                    core::MissionRoute& route) {
   if (!root["waypoints"]) {
-    return !required || r.fail_missing(root, "waypoints", "a list of 1..256 [x, y, z] waypoints in map, metres");
+    return !required || r.fail_missing(root, "waypoints",
+                                       "a list of 1..256 [x, y, z] waypoints in map, metres, or {qgc_plan, origin}");
+  }
+  if (root["waypoints"].IsMap()) {
+    return read_qgc_waypoints(r, root["waypoints"], base_dir, route);
   }
   std::vector<std::vector<double>> w;
   if (!r.tuples(root, "waypoints", "", 3, 1, core::MissionRoute::kMaxWaypoints, w)) {
@@ -168,7 +222,7 @@ bool read_waypoints(Reader& r, const YAML::Node& root, bool required, core::Miss
   return true;
 }
 
-bool read_all(Reader& r, const YAML::Node& root, bool waypoints_required, MissionFile& out,
+bool read_all(Reader& r, const YAML::Node& root, bool waypoints_required, const std::string& base_dir, MissionFile& out,
               std::span<const char* const> extra_keys = {}) {
   std::vector<const char*> keys{"version", "planner", "filter", "mission", "safety", "geofence", "waypoints"};
   keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
@@ -185,7 +239,7 @@ bool read_all(Reader& r, const YAML::Node& root, bool waypoints_required, Missio
   core::PlannerParams& p = out.params;
   if (!read_planner(r, root, p.view) || !read_filter(r, root, p.filter) || !read_mission(r, root, p.mission) ||
       !read_safety(r, root, p.safety) || !read_geofence(r, root, p.safety.geofence) ||
-      !read_waypoints(r, root, waypoints_required, out.route)) {
+      !read_waypoints(r, root, waypoints_required, base_dir, out.route)) {
     return false;
   }
   // Relations between sections.
@@ -214,7 +268,7 @@ bool parse(const std::string& text, const std::string& name, bool waypoints_requ
   MissionFile parsed;
   const bool ok = catching_yaml_errors(name, error, [&] {
     const YAML::Node root = YAML::Load(text);
-    if (!read_all(r, root, waypoints_required, parsed)) {
+    if (!read_all(r, root, waypoints_required, std::filesystem::path(name).parent_path().string(), parsed)) {
       error = r.error();
       return false;
     }
@@ -245,9 +299,9 @@ bool read_file(const std::string& path, std::string& text, std::string& error) {
 }  // namespace
 
 bool read_mission_document(detail::Reader& reader, const YAML::Node& root, std::span<const char* const> extra_keys,
-                           MissionFile& out) {
+                           const std::string& base_dir, MissionFile& out) {
   MissionFile parsed;
-  if (!read_all(reader, root, true, parsed, extra_keys)) {
+  if (!read_all(reader, root, true, base_dir, parsed, extra_keys)) {
     return false;
   }
   out = parsed;

@@ -458,7 +458,7 @@ bool parse_sim_mission(const std::string& yaml_text, const std::string& name, co
       error = name + ": expected a mission document (a map of sections), got " + Reader::describe(root);
       return false;
     }
-    bool ok = config::read_mission_document(r, root, kSimSections, m.mission);
+    bool ok = config::read_mission_document(r, root, kSimSections, base_dir, m.mission);
     ok = ok && read_camera_fov(r, root, base_dir, m.mission.params.view, m.sim);
     ok = ok && read_string(r, root, "name", "", m.name) && read_world(r, root, base_dir, m.world) &&
          read_lidar(r, root, base_dir, m.lidar) && read_vehicle(r, root, m.vehicle, m.start) &&

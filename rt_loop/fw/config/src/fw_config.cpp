@@ -410,7 +410,8 @@ bool load_mission_file(const std::string& path, config::MissionFile& out, std::s
   Reader mr(path);
   return catching_yaml_errors(path, error, [&] {
     const YAML::Node root = YAML::Load(text);
-    if (!config::read_mission_document(mr, root, kSimSections, out)) {
+    if (!config::read_mission_document(mr, root, kSimSections, std::filesystem::path(path).parent_path().string(),
+                                       out)) {
       error = mr.error();
       return false;
     }
@@ -474,7 +475,7 @@ bool read_all(Reader& r, const YAML::Node& root, const std::string& base_dir, co
                             "a mission file (or --mission FILE, or the mission's sections inline)");
     }
     std::vector<const char*> extra{kDeviceKeys.begin(), kDeviceKeys.end()};
-    if (!config::read_mission_document(r, root, extra, c.mission)) {
+    if (!config::read_mission_document(r, root, extra, base_dir, c.mission)) {
       return false;
     }
     c.mission_source = r.file();

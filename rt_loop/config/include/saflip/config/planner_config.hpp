@@ -36,7 +36,12 @@
 //     polygon: [[x, y], ...]         # 3..32 vertices in map, metres (optional)
 //     z_min_m: -1000                 # < z_max_m
 //     z_max_m: 1000
-//   waypoints: [[x, y, z], ...]      # mission files: required, 1..256 in map, metres
+//   waypoints: [[x, y, z], ...]      # mission files: required, 1..256 in map, metres; or a route
+//                                    # drawn in QGroundControl (qgc_plan.hpp), mapped to map:
+//   waypoints:
+//     qgc_plan: route.plan           # relative to this file's folder
+//     origin: {lat_deg: 67.0735, lon_deg: 20.955, alt_amsl_m: 385}  # map's (0,0,0): the autopilot's
+//                                    # EKF origin; a QGC relative altitude is above alt_amsl_m
 //
 // Host and start-up code only (allocates, uses yaml-cpp). Thread-safe (no shared state).
 
@@ -63,17 +68,19 @@ bool load_planner_params(const std::string& path, core::PlannerParams& out, std:
 /// A mission file: as above, and `waypoints` required.
 bool load_mission(const std::string& path, MissionFile& out, std::string& error);
 
-/// The same from YAML text; `name` stands for the file in messages (tests, embedded defaults).
+/// The same from YAML text; `name` stands for the file in messages (tests, embedded defaults), and
+/// its folder is where a QGC plan's relative path starts.
 bool parse_planner_params(const std::string& yaml_text, const std::string& name, core::PlannerParams& out,
                           std::string& error);
 bool parse_mission(const std::string& yaml_text, const std::string& name, MissionFile& out, std::string& error);
 
 /// For loaders of documents that embed a mission (the simulator's mission files): reads the
 /// sections above from an already parsed `root` whose top level may also hold `extra_keys`, which
-/// the caller reads itself. Waypoints required. Errors go to `reader`. May throw yaml-cpp
+/// the caller reads itself. Waypoints required; a QGC plan's path is relative to `base_dir` (the
+/// document's folder; "" for the working directory). Errors go to `reader`. May throw yaml-cpp
 /// exceptions on malformed nodes: call inside the caller's try block.
 bool read_mission_document(detail::Reader& reader, const YAML::Node& root, std::span<const char* const> extra_keys,
-                           MissionFile& out);
+                           const std::string& base_dir, MissionFile& out);
 
 /// Reads a whole file into `text`; false with "PATH: cannot open/read the file" in `error`.
 bool read_file_text(const std::string& path, std::string& text, std::string& error);
