@@ -53,6 +53,23 @@ TEST(SimScenarios, GivenPlaneWall_WhenFlown_ThenInspectionBarMet) {
   expect_inspection_bar(m, fly(m));
 }
 
+// The same wall with its route drawn in QGroundControl (issue 14, section 7): its waypoints are
+// within a millimetre of plane_wall's, so it flies the same mission - the same captures and
+// landmarks, the same path to a millimetre.
+TEST(SimScenarios, GivenPlaneWallDrawnInQgc_WhenFlown_ThenTheSameFlightAsPlaneWall) {
+  const auto r_enu = fly(load("plane_wall.yaml"));
+  const auto m = load("plane_wall_qgc.yaml");
+  const auto r_qgc = fly(m);
+  expect_inspection_bar(m, r_qgc);
+  EXPECT_EQ(r_qgc.metrics.captures, r_enu.metrics.captures);
+  EXPECT_EQ(r_qgc.metrics.landmarks_reached, r_enu.metrics.landmarks_reached);
+  EXPECT_EQ(r_qgc.metrics.final_state, r_enu.metrics.final_state);
+  EXPECT_NEAR(r_qgc.metrics.duration_s, r_enu.metrics.duration_s, 0.05);
+  EXPECT_NEAR(r_qgc.metrics.path_length_m, r_enu.metrics.path_length_m, 1e-3);
+  EXPECT_NEAR(r_qgc.metrics.coverage, r_enu.metrics.coverage, 1e-3);
+  EXPECT_NEAR(r_qgc.metrics.viewing_distance_error_m.mean, r_enu.metrics.viewing_distance_error_m.mean, 1e-3);
+}
+
 TEST(SimScenarios, GivenExternalBuildingCorner_WhenFlown_ThenInspectionBarMet) {
   const auto m = load("building_corner.yaml");
   expect_inspection_bar(m, fly(m));
