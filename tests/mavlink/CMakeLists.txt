@@ -55,7 +55,9 @@ if(SAFLIP_NODE_EXECUTABLE AND SAFLIP_NPM_EXECUTABLE)
     SAFLIP_MAVLINK_NODE_MODULES="${peer_dir}/node_modules"
     SAFLIP_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_test(NAME mavlink_peer.FakeAutopilotPx4AndArduPilot COMMAND test_fake_autopilot)
-  set_tests_properties(mavlink_peer.FakeAutopilotPx4AndArduPilot PROPERTIES FIXTURES_REQUIRED mavlink_peer LABELS unit TIMEOUT 120)
+  # It flies MavlinkAutopilot over the real UDP transport: needs_host_kernel, as test_mavlink_link.
+  set_tests_properties(mavlink_peer.FakeAutopilotPx4AndArduPilot PROPERTIES FIXTURES_REQUIRED mavlink_peer
+                       LABELS "unit;needs_host_kernel" TIMEOUT 120)
 else()
   message(WARNING "node or npm not found: the node-mavlink interoperation test is not built (toolchain/install-deps.sh installs them)")
 endif()

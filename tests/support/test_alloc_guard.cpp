@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 
 #include <array>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -91,7 +92,12 @@ TEST(AllocGuard, GivenFreshMappedPages_WhenTouched_ThenMinorFaultsCounted) {
   munmap(m, kBytes);
   EXPECT_EQ(s.allocations, 0U);
   EXPECT_GE(s.minor_faults, 32);
-  EXPECT_FALSE(saflip::test::no_alloc_no_fault(s));
+  // Under an emulator (SAFLIP_TEST_FAULTS_UNRELIABLE=1) the verdict ignores faults by design; the
+  // count above still shows the guard reads them.
+  const char* emulated = std::getenv("SAFLIP_TEST_FAULTS_UNRELIABLE");
+  if (emulated == nullptr || emulated[0] != '1') {
+    EXPECT_FALSE(saflip::test::no_alloc_no_fault(s));
+  }
 }
 
 TEST(AllocGuard, GivenAllocationBeforeTheGuard_WhenGuardStarts_ThenNotCounted) {
