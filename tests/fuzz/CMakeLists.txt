@@ -50,8 +50,10 @@ saflip_add_fuzzer(fuzz_velodyne velodyne saflip_drivers_velodyne)
 saflip_add_fuzzer(fuzz_ouster ouster saflip_drivers_ouster)
 saflip_add_fuzzer(fuzz_pcap pcap saflip_drivers_pcap)
 
-# MAVLink: the seed corpus is not committed but written into the build tree at test time from the
-# golden frames in ../shared/data/mavlink (fixture fuzz_mavlink.seed) into its work directory.
+# MAVLink: the seed corpus is written into the build tree at test time from the golden frames in
+# ../shared/data/mavlink (fixture fuzz_mavlink.seed) into its work directory; corpus/mavlink holds
+# only inputs CI's fuzzing once found (zero_length_heartbeat: a frame with an empty payload, which
+# the harness's re-encoding oracle got wrong), so every run replays them.
 find_package(nlohmann_json 3 REQUIRED)
 saflip_add_fuzzer(fuzz_mavlink mavlink saflip_drivers_mavlink)
 add_executable(fuzz_mavlink_seed fuzz_mavlink_seed.cpp)

@@ -28,8 +28,10 @@ void check_frame(const mv::Frame& f) {
   if (!mv::visit_frame(f, [&](const auto& m) { n = w.write(m, again); })) {
     std::abort();  // the parser handed out a message the codec does not know
   }
-  // The payload as the codec would send it: the known layout, trailing zeros cut.
-  std::size_t want = std::min<std::size_t>(f.len, f.info->max_bytes);
+  // The payload as the codec would send it: the known layout, trailing zeros cut, but never the
+  // first byte (MAVLink 2 truncation). A received frame may be shorter than that, even empty: the
+  // parser zero-fills, so the codec sends its one zero byte back.
+  std::size_t want = std::max<std::size_t>(1, std::min<std::size_t>(f.len, f.info->max_bytes));
   while (want > 1 && f.payload[want - 1] == 0) {
     --want;
   }
