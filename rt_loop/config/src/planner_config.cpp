@@ -192,11 +192,8 @@ bool read_qgc_waypoints(Reader& r, const YAML::Node& n, const std::string& base_
   }
   origin.lat_rad = core::deg_to_rad(lat_deg);
   origin.lon_rad = core::deg_to_rad(lon_deg);
-  const std::filesystem::path file(plan.Scalar());
-  const std::string path =
-      file.is_absolute() || base_dir.empty() ? file.string() : (std::filesystem::path(base_dir) / file).string();
   std::string error;
-  if (!load_qgc_plan(path, origin, route, error)) {
+  if (!load_qgc_plan(detail::resolve_path(base_dir, plan.Scalar()), origin, route, error)) {
     return r.fail(plan, "waypoints.qgc_plan", error);
   }
   return true;

@@ -1,6 +1,7 @@
 #include "saflip/config/yaml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -212,6 +213,14 @@ bool Reader::tuples(const YAML::Node& map, const char* key, const std::string& p
     out.push_back(std::move(t));
   }
   return true;
+}
+
+std::string resolve_path(const std::string& base_dir, const std::string& p) {
+  const std::filesystem::path path(p);
+  if (path.is_absolute() || base_dir.empty()) {
+    return path.lexically_normal().string();
+  }
+  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
 }
 
 }  // namespace saflip::config::detail

@@ -17,6 +17,7 @@ namespace {
 using config::detail::catching_yaml_errors;
 using config::detail::Range;
 using config::detail::Reader;
+using config::detail::resolve_path;
 
 constexpr double kNsPerS = 1e9;
 constexpr std::array<const char*, 6> kMissionSections{"planner", "filter",   "mission",
@@ -25,14 +26,6 @@ constexpr std::array<const char*, 7> kDeviceKeys{"lidar",       "imu",     "mavl
                                                  "calibration", "log_dir", "mission_file"};
 // A simulator mission file's own sections: --mission accepts the file the operator rehearsed with.
 constexpr std::array<const char*, 6> kSimSections{"name", "world", "lidar", "vehicle", "sim", "roi"};
-
-std::string resolve(const std::string& base_dir, const std::string& p) {
-  const std::filesystem::path path(p);
-  if (path.is_absolute() || base_dir.empty()) {
-    return path.lexically_normal().string();
-  }
-  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
-}
 
 // A non-empty plain string.
 bool text(Reader& r, const YAML::Node& map, const char* key, const std::string& path, const std::string& expected,
@@ -119,7 +112,7 @@ bool read_lidar(Reader& r, const YAML::Node& root, const std::string& base_dir, 
         !text(r, n, "ouster_metadata", "lidar", "a file path", meta)) {
       return false;
     }
-    l.ouster_metadata = resolve(base_dir, meta);
+    l.ouster_metadata = resolve_path(base_dir, meta);
     std::string why;
     if (!drivers::ouster::load_sensor_info(l.ouster_metadata, l.ouster, why)) {
       return r.fail(n["ouster_metadata"], "lidar.ouster_metadata", "expected Ouster sensor metadata: " + why);
@@ -312,7 +305,7 @@ bool read_camera_file_key(Reader& r, const YAML::Node& n, const std::string& bas
   }
   camera::CameraFile cam;
   std::string error;
-  if (!camera::read_camera_file(resolve(base_dir, file), cam, error)) {
+  if (!camera::read_camera_file(resolve_path(base_dir, file), cam, error)) {
     return r.fail(n["camera_file"], "calibration.camera_file", "expected a usable saflip-calib camera file: " + error);
   }
   const camera::PlannerFov fov = camera::planner_fov(cam);
@@ -335,7 +328,7 @@ bool read_extrinsics_file_key(Reader& r, const YAML::Node& n, const std::string&
   }
   camera::ExtrinsicsFile e;
   std::string error;
-  const std::string path = resolve(base_dir, file);
+  const std::string path = resolve_path(base_dir, file);
   if (!camera::read_extrinsics_file(path, e, error)) {
     return r.fail(n["extrinsics_file"], "calibration.extrinsics_file",
                   "expected a usable saflip-calib extrinsics file: " + error);
@@ -445,7 +438,7 @@ bool read_all(Reader& r, const YAML::Node& root, const std::string& base_dir, co
   }
   c.T_base_lidar =
       cal.extrinsics_from_file ? cal.T_base_lidar_file : transform_from(cal.lidar_xyz_m, cal.lidar_rpy_deg);
-  c.log_dir = log_dir_override.empty() ? resolve(base_dir, log_dir) : log_dir_override;
+  c.log_dir = log_dir_override.empty() ? resolve_path(base_dir, log_dir) : log_dir_override;
 
   // The mission: from exactly one place.
   const char* inline_key = nullptr;
@@ -457,7 +450,7 @@ bool read_all(Reader& r, const YAML::Node& root, const std::string& base_dir, co
   const bool has_inline = inline_key != nullptr;
   const std::string file = !mission_override.empty() ? mission_override
                            : mission_file.empty()    ? std::string()
-                                                     : resolve(base_dir, mission_file);
+                                                     : resolve_path(base_dir, mission_file);
   if (!file.empty()) {
     if (has_inline) {
       return r.fail(root[inline_key], inline_key,

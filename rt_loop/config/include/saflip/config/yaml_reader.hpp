@@ -60,6 +60,10 @@ class Reader {
   std::string error_;
 };
 
+/// A file a configuration names, relative to the folder of the file that names it (`base_dir`;
+/// empty: the working directory); absolute paths stay. Lexically normalised. Host code, allocates.
+std::string resolve_path(const std::string& base_dir, const std::string& p);
+
 /// Runs `read` (a loader that records its own errors and returns false) and turns what yaml-cpp
 /// throws into a message naming `file`: a syntax error with its line and column, anything else as
 /// yaml-cpp words it. Host code.
