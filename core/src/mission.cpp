@@ -106,11 +106,14 @@ void Mission::reset() {
   sweep_targets_ = 0;
   sweep_target_ = 0;
   transit_near_ = false;
+  view_floor_z_m_ = -std::numeric_limits<double>::infinity();
+  sweep_base_z_m_ = 0.0;
   has_finite_pose_ = false;
   horizon_.size = 0;
   out_.state = MissionState::kIdle;
   out_.has_reference = false;
   out_.reference_count = 0;
+  out_.view_poses = false;
   out_.verdict = SafetyVerdict{};
   out_.stale = StaleSensor::kNone;
   out_.surface = StepStatus::kOk;
@@ -151,6 +154,16 @@ bool Mission::command_return(std::int64_t t_ns) {
   return true;
 }
 
+void Mission::set_view_floor(double near_floor_top_z_m) {
+  // The capture tolerance (DESIGN 7.1): a vehicle that stands within it of the view pose still
+  // keeps the floor out of the image's near range.
+  constexpr double kCaptureTolerance_m = 0.5;
+  view_floor_z_m_ =
+      std::isfinite(near_floor_top_z_m)
+          ? near_floor_top_z_m + params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0) + kCaptureTolerance_m
+          : -std::numeric_limits<double>::infinity();
+}
+
 void Mission::shift_clock(std::int64_t dt_ns) {
   hold_since_ns_ += dt_ns;
 }
@@ -189,6 +202,7 @@ void Mission::hold_here(const ViewPose& pose) {
   out_.reference_count = n;
   out_.reference = pose;
   out_.has_reference = true;
+  out_.view_poses = false;
 }
 
 void Mission::enter_hold(const MissionInput& in, EventReason reason) {
@@ -275,6 +289,7 @@ void Mission::plan_straight(const ViewPose& from, const Eigen::Vector3d& target,
     out_.references[k] = ViewPose{p, yaw_rad};
   }
   out_.reference_count = n;
+  out_.view_poses = false;
   horizon_.size = 0;
 }
 
@@ -285,7 +300,7 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   rule.v_direction = directions_.v;
   rule.sweep_h = sweep_h_;
   rule.paper = params_.view.rule == StepRule::kPaper;
-  rule.min_z_m = floor_z_m_;
+  rule.min_z_m = rule.paper ? floor_z_m_ : std::max(floor_z_m_, view_floor_z_m_);
   return rule;
 }
 
@@ -302,6 +317,7 @@ void Mission::publish_horizon(std::int64_t t_ns) {
     out_.references[k] = horizon_.steps[k].ref;
   }
   out_.reference_count = horizon_.size;
+  out_.view_poses = true;
 }
 
 void Mission::plan_sweeps() {
@@ -321,7 +337,9 @@ void Mission::plan_sweeps() {
   // Along the row only: the next row may lie deeper (on the bench behind the berm), which the
   // sweeps never follow (DESIGN 4.4: depth is what the planner must not follow).
   const double along_m = row_m > 0.0 ? std::abs((c - b).head<2>().dot(row) / row_m) : 0.0;
-  const double rise_m = c.z() - b.z();
+  // From the height the row was flown at: no lower than the view floor allows (set_view_floor).
+  sweep_base_z_m_ = std::max({b.z(), floor_z_m_, view_floor_z_m_});
+  const double rise_m = c.z() - sweep_base_z_m_;
   if (!(row_m > d_hov && std::abs(b.z() - a.z()) <= d_vov && along_m <= d_hov && std::abs(rise_m) > d_vov)) {
     return;
   }
@@ -337,11 +355,32 @@ void Mission::plan_sweeps() {
   auto n = static_cast<std::uint32_t>(std::min(odd, double{kMaxRiseSteps}));
   rise_steps_ = n;
   sweep_targets_ = 2 * (n - 1);
-  // The view step climbs a whole d_vov: for climbs of |rise|/n (<= d_vov) the leg flies with the
-  // vertical overlap that step gives (>= gamma_V), so every sweep lands on its height.
-  const double spacing_m = std::abs(rise_m) / static_cast<double>(n);
+  // Evenly spaced, unless the odd count forced a climb the rise did not need and the spacing
+  // fell well below d_vov: an 8 m rise in 3 climbs of 2.67 m overlapped 0.86, past gamma_V's
+  // tolerance on every pair. Then the majority of climbs are d_vov and the rest share what is
+  // left: most adjacent sweeps overlap by gamma_V and the few others more.
+  const double rise_abs_m = std::abs(rise_m);
+  const double even_m = rise_abs_m / static_cast<double>(n);
+  const std::uint32_t majority = (n + 1) / 2;
+  full_climbs_ = n;
+  full_climb_m_ = even_m;
+  rest_climb_m_ = even_m;
+  if (even_m < 0.9 * d_vov && static_cast<double>(majority) * d_vov <= rise_abs_m) {
+    full_climbs_ = majority;
+    full_climb_m_ = d_vov;
+    rest_climb_m_ = (rise_abs_m - static_cast<double>(majority) * d_vov) / static_cast<double>(n - majority);
+  }
+  update_leg_view();
+}
+
+void Mission::update_leg_view() {
+  // The view step climbs a whole d_vov: each climb flies with the vertical overlap whose step is
+  // that climb's spacing (<= d_vov, so >= gamma_V), and every sweep lands on its height.
+  const std::uint32_t climb = std::min(sweep_target_ / 2 + 1, rise_steps_);
+  const double climb_m = climb <= full_climbs_ ? full_climb_m_ : rest_climb_m_;
+  const double footprint_m = 2.0 * std::tan(params_.view.vfov_rad / 2.0) * params_.view.d_view_m;
   leg_view_ = params_.view;
-  leg_view_.gamma_v = 1.0 - spacing_m / (2.0 * std::tan(params_.view.vfov_rad / 2.0) * params_.view.d_view_m);
+  leg_view_.gamma_v = std::clamp(1.0 - climb_m / footprint_m, params_.view.gamma_v, 0.99);
 }
 
 const ViewParams& Mission::active_view() const {
@@ -360,7 +399,10 @@ Eigen::Vector3d Mission::target() const {
   // Sweep k ends at the far end when k is odd; a climb starts where the sweep before it ended.
   const std::uint32_t ends_sweep = climb ? sweep - 1 : sweep;
   const Eigen::Vector3d& end = ends_sweep % 2 == 1 ? far : near;
-  const double z = near.z() + (next.z() - near.z()) * static_cast<double>(sweep) / static_cast<double>(rise_steps_);
+  const double full = static_cast<double>(std::min(sweep, full_climbs_));
+  const double rest = static_cast<double>(sweep > full_climbs_ ? sweep - full_climbs_ : 0U);
+  const double climbed_m = full * full_climb_m_ + rest * rest_climb_m_;
+  const double z = sweep_base_z_m_ + (next.z() >= sweep_base_z_m_ ? climbed_m : -climbed_m);
   return Eigen::Vector3d(end.x(), end.y(), z);
 }
 
@@ -426,6 +468,7 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
     new_target();
     if (sweep_target_ < sweep_targets_) {
       ++sweep_target_;
+      update_leg_view();
       continue;
     }
     ++landmark_;

@@ -154,6 +154,7 @@ bool ScanProcessor::init(std::uint32_t max_points) {
   capacity_ = max_points;
   avx2_ = cpu_has_avx2();
   size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = non_finite_ = 0;
+  near_floor_top_z_m_ = std::numeric_limits<float>::quiet_NaN();
   return true;
 }
 
@@ -165,6 +166,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
                            std::isfinite(vehicle.yaw_rad) && std::isfinite(view.camera_yaw_rad);
   if (capacity_ == 0 || n == 0 || n > capacity_ || points_sensor.size() != n || !pose_finite) {
     size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = floor_ = 0;
+    near_floor_top_z_m_ = std::numeric_limits<float>::quiet_NaN();
     ++refused_;
     return false;
   }
@@ -196,6 +198,8 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   floor.x = x_sensor;
   floor.up = up_sensor;
   std::uint32_t floor_points = 0;
+  const float near_floor_r2 = static_cast<float>(view.d_view_m * view.d_view_m);
+  float near_floor_top_z = -std::numeric_limits<float>::infinity();
 
   Block b{};  // zeroed once per scan (1.3 KB), so lanes past a short block's end are defined too
   std::uint32_t finite = 0;
@@ -230,11 +234,16 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
       }
       block_kept = 0;
       for (std::uint32_t i = 0; i < m; ++i) {
+        bool on_floor = false;
         if (floor.on && (b.keep[i] & 1U) != 0U && is_floor(src, rings, r0 + i, floor)) {
           b.keep[i] = 0U;
           ++floor_points;
+          on_floor = true;
         }
         const Eigen::Vector3f p = R * src[r0 + i] + t;
+        if (on_floor && (src[r0 + i] - x_sensor).squaredNorm() < near_floor_r2) {
+          near_floor_top_z = std::max(near_floor_top_z, p.z());
+        }
         // A finite sensor point can still overflow in map (a corrupt 1e38 return with the filter
         // off): it is dropped here and counted, so no non-finite point reaches the surface set.
         const std::uint32_t overflowed = (b.keep[i] & 1U) & static_cast<std::uint32_t>(!p.allFinite());
@@ -256,6 +265,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   finite_ = finite;
   kept_ = kept;
   floor_ = floor_points;
+  near_floor_top_z_m_ = std::isfinite(near_floor_top_z) ? near_floor_top_z : std::numeric_limits<float>::quiet_NaN();
   return true;
 }
 

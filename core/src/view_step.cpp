@@ -1,5 +1,6 @@
 #include "saflip/core/view_step.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "saflip/core/frames.hpp"
@@ -132,10 +133,10 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
     out.signs = Signs{clamp_sign(rule.fixed.h), clamp_sign(rule.fixed.v)};
     return out;
   }
-  const Eigen::Vector3d to_target = rule.target_map_m - x_map_m;
+  const Eigen::Vector3d to_target_raw = rule.target_map_m - x_map_m;
   if (rule.paper) {
-    out.offset_h_m = frame.nu_y.dot(to_target);
-    out.offset_v_m = frame.nu_z.dot(to_target);
+    out.offset_h_m = frame.nu_y.dot(to_target_raw);
+    out.offset_v_m = frame.nu_z.dot(to_target_raw);
     const double abs_h = std::abs(out.offset_h_m);
     const double abs_v = std::abs(out.offset_v_m);
     if (abs_h > d_hov_m / 2.0) {
@@ -151,6 +152,10 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
     out.reached = (abs_h <= radius_h && abs_v <= radius_v) || (out.signs.h == 0 && out.signs.v == 0);
     return out;
   }
+  // A target below the lowest height a view pose may take is aimed at that height: no step may
+  // go lower, so the landmark is reached there.
+  const Eigen::Vector3d to_target(to_target_raw.x(), to_target_raw.y(),
+                                  std::max(rule.target_map_m.z(), rule.min_z_m) - x_map_m.z());
   out.offset_h_m = (frame.has_face_left ? frame.face_left : frame.nu_y).dot(to_target);
   // On a face leaning back (a 70 deg bench face) nu_z leans into the rock, so nu_z.(W - x) also
   // counts part of the landmark's depth: a face receded 8 m moved the row 2.7 m up, and the bench

@@ -98,6 +98,30 @@ TEST(Mission,
   EXPECT_LE((f.path.back().p_map_m - start.p_map_m).norm(), PlannerParams{}.mission.return_tolerance_m);
 }
 
+// The heights at which the vehicle swept horizontally in INSPECT (a step along y), in order, and
+// the sweeps' extent along y.
+struct Sweeps {
+  std::vector<double> z;
+  double y_min = 1e9;
+  double y_max = -1e9;
+};
+Sweeps sweeps_of(const test::Flight& f) {
+  Sweeps s;
+  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
+    const ViewPose& a = f.path[k];
+    const ViewPose& b = f.path[k + 1];
+    if (f.outputs[k].state != MissionState::kInspect || std::abs(b.p_map_m.y() - a.p_map_m.y()) < 1.0) {
+      continue;
+    }
+    s.y_min = std::min(s.y_min, b.p_map_m.y());
+    s.y_max = std::max(s.y_max, b.p_map_m.y());
+    if (s.z.empty() || std::abs(b.p_map_m.z() - s.z.back()) > 0.5) {
+      s.z.push_back(b.p_map_m.z());
+    }
+  }
+  return s;
+}
+
 TEST(Mission, GivenTwoRowsFarApart_WhenFlown_ThenSweepsBackAndForthOneVerticalStepApartOverTheRowsExtent) {
   const test::Scene wall = test::plane_x(20.0F, -30.0F, 60.0F, -30.0F, 12.0F, 0.5F);
   const MissionRoute r = route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -17), Vector3d(20, 0, -17)});
@@ -106,22 +130,10 @@ TEST(Mission, GivenTwoRowsFarApart_WhenFlown_ThenSweepsBackAndForthOneVerticalSt
   const test::Flight f = test::fly(*planner, wall, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
   ASSERT_EQ(f.final_state, MissionState::kDone);
   EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);  // the intermediate sweeps are not landmarks
-  // The heights at which the vehicle swept horizontally (a step with s_h != 0), in order.
-  std::vector<double> sweep_z;
-  double y_min = 1e9;
-  double y_max = -1e9;
-  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
-    const ViewPose& a = f.path[k];
-    const ViewPose& b = f.path[k + 1];
-    if (f.outputs[k].state != MissionState::kInspect || std::abs(b.p_map_m.y() - a.p_map_m.y()) < 1.0) {
-      continue;
-    }
-    y_min = std::min(y_min, b.p_map_m.y());
-    y_max = std::max(y_max, b.p_map_m.y());
-    if (sweep_z.empty() || std::abs(b.p_map_m.z() - sweep_z.back()) > 0.5) {
-      sweep_z.push_back(b.p_map_m.z());
-    }
-  }
+  const Sweeps sweeps = sweeps_of(f);
+  const std::vector<double>& sweep_z = sweeps.z;
+  const double y_min = sweeps.y_min;
+  const double y_max = sweeps.y_max;
   // 17 m in the fewest odd steps losing at most 0.01 of overlap against d_vov = 3.31 m: n = 5 of
   // 3.4 m (0.795), 4 intermediate sweeps, 6 in all, each pair overlapping by gamma_V within 0.05.
   const double footprint_m = 2.0 * std::tan(45.0 * kDeg / 2.0) * 20.0;
@@ -136,6 +148,54 @@ TEST(Mission, GivenTwoRowsFarApart_WhenFlown_ThenSweepsBackAndForthOneVerticalSt
   EXPECT_GE(y_max, 40.0 - d_hov);
   EXPECT_GE(y_min, 0.0 - d_hov);
   EXPECT_LE(y_max, 40.0 + d_hov);
+}
+
+TEST(Mission, GivenRowsOnlyTwoAndAHalfStepsApart_WhenFlown_ThenTwoSweepsAreOneStepApartAndTheLastTakesTheRest) {
+  // 8 m between the rows: the odd count is 3 climbs, and 3 even ones of 2.67 m overlapped 0.84
+  // on every pair. Two climbs of d_vov and the 1.38 m left keep most pairs at gamma_V.
+  const test::Scene wall = test::plane_x(20.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);
+  const MissionRoute r = route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -8), Vector3d(20, 0, -8)});
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, r, wall);
+  const test::Flight f = test::fly(*planner, wall, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
+  ASSERT_EQ(f.final_state, MissionState::kDone);
+  const std::vector<double> z = sweeps_of(f).z;
+  const double d_vov = 2.0 * std::tan(45.0 * kDeg / 2.0) * 20.0 * 0.2;
+  ASSERT_EQ(z.size(), 4U);
+  EXPECT_NEAR(z[0] - z[1], d_vov, 0.3);
+  EXPECT_NEAR(z[1] - z[2], d_vov, 0.3);
+  EXPECT_NEAR(z[2] - z[3], 8.0 - 2.0 * d_vov, 0.3);
+  EXPECT_NEAR(z[3], -8.0, 0.3);
+}
+
+TEST(Mission, GivenARowDrawn6mOverAFloor_WhenFlown_ThenViewPosesStayHighEnoughToKeepTheFloorAtDViewOrFarther) {
+  // Floor z = 0 up to the wall x = 20: from 6 m, the bottom of a 45 deg image holds the floor at
+  // 6 / sin(22.5 deg) = 15.7 m. The row is flown at d_view sin(beta/2) + 0.5 = 8.15 m instead, and
+  // its landmarks count as reached there.
+  const test::Scene site = test::join(test::plane_z(0.0F, -30.0F, 19.5F, -30.0F, 60.0F, 0.5F),
+                                      test::plane_x(20.0F, -30.0F, 60.0F, 0.0F, 30.0F, 0.5F));
+  const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6)});
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, r, site);
+  const test::Flight f = test::fly(*planner, site, ViewPose{Vector3d(0, -10, 6), 0.0}, 300);
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 1);
+  const double lowest_m = 20.0 * std::sin(45.0 * kDeg / 2.0) + 0.5;
+  int inspect = 0;
+  for (std::size_t k = 0; k < f.outputs.size(); ++k) {
+    const core::MissionOutput& o = f.outputs[k];
+    if (o.state != MissionState::kInspect || !o.view_poses) {
+      continue;
+    }
+    ++inspect;
+    for (std::uint32_t i = 0; i < o.reference_count; ++i) {
+      EXPECT_GE(o.references[i].p_map_m.z(), lowest_m - 1e-6) << k;
+    }
+  }
+  EXPECT_GT(inspect, 5);
+  const Sweeps sweeps = sweeps_of(f);
+  ASSERT_FALSE(sweeps.z.empty());
+  EXPECT_NEAR(sweeps.z.front(), lowest_m, 0.3);
 }
 
 TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {

@@ -242,6 +242,25 @@ TEST(SurfaceFilter, GivenVehicleLowOverTheBenchFloor_WhenFloorRejectionIsOn_Then
   }
 }
 
+TEST(ScanProcessor, GivenAFloorInsideDView_WhenProcessing_ThenItsTopIsReportedAndNoneWhenAllFloorIsFarther) {
+  const test::Scene s = bench();
+  const ViewPose vehicle{Vector3d(0, 0, 3), 0.0};
+  Processed p;
+  process(p, s, vehicle, FilterParams{});
+  EXPECT_NEAR(p.scan.near_floor_top_z_m(), 0.0F, 1e-6F);
+  // The same scan with a 2 m viewing distance: every floor point is farther than that.
+  ViewParams near;
+  near.d_view_m = 2.0;
+  ASSERT_TRUE(p.scan.process(s.points, s.rings, s.columns, core::Transform::Identity(), vehicle, near, FilterParams{}));
+  EXPECT_GT(p.scan.floor_points(), 100U);
+  EXPECT_TRUE(std::isnan(p.scan.near_floor_top_z_m()));
+  // Floor rejection off: nothing is floor.
+  FilterParams off;
+  off.floor_slope_max_rad = 0.0;
+  ASSERT_TRUE(p.scan.process(s.points, s.rings, s.columns, core::Transform::Identity(), vehicle, ViewParams{}, off));
+  EXPECT_TRUE(std::isnan(p.scan.near_floor_top_z_m()));
+}
+
 // A face of any angle the family has (55-80 deg), seen from above its toe, keeps every point:
 // the scan column crosses it at least as steeply as the face itself.
 TEST(SurfaceFilter, GivenFacesFrom55To80Degrees_WhenFloorRejectionIsOn_ThenNoFacePointIsDropped) {

@@ -74,6 +74,25 @@ TEST(Transit, GivenTakeOff120mFromTheFaceLowOverTheGround_WhenFlown_ThenClimbsFl
     EXPECT_NEAR(f.inspect_distance_m[k], 20.0, 0.1) << k;
   }
   EXPECT_LE((f.path.back().p_map_m - start.p_map_m).norm(), PlannerParams{}.mission.return_tolerance_m);
+  // The straight legs far from the face are no view poses (no image is taken there); every
+  // reference of INSPECT is.
+  int legs = 0;
+  int inspect = 0;
+  for (std::size_t k = 0; k < f.outputs.size(); ++k) {
+    const core::MissionOutput& o = f.outputs[k];
+    if (!o.has_reference) {
+      continue;
+    }
+    if (o.state == MissionState::kTransit && f.path[k].p_map_m.x() < -10.0) {
+      EXPECT_FALSE(o.view_poses) << k;
+      ++legs;
+    } else if (o.state == MissionState::kInspect) {
+      EXPECT_TRUE(o.view_poses) << k;
+      ++inspect;
+    }
+  }
+  EXPECT_GT(legs, 5);
+  EXPECT_GT(inspect, 5);
 }
 
 TEST(Transit, GivenAGeofenceThatExcludesTheWay_WhenFlown_ThenHoldsWithOutsideGeofenceNeverFliesThrough) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "saflip/sim/run/sim_runner.hpp"
@@ -43,9 +44,19 @@ void expect_inspection_bar(const saflip::sim::SimMission& m, const saflip::sim::
   EXPECT_GE(x.forward_overlap.p5, gamma_h - 0.15);
   EXPECT_GE(x.coverage, 0.9);
   EXPECT_GE(x.min_clearance_m, m.mission.params.safety.clearance_min_m);
-  for (const char* f : {"metrics.json", "report.html", "flight.mcap"}) {
+  for (const char* f : {"metrics.json", "report.html", "captures.csv", "flight.mcap"}) {
     EXPECT_TRUE(std::filesystem::exists(r.out_dir + "/" + f)) << f;
   }
+  // captures.csv: a header and one row per image.
+  std::ifstream csv(r.out_dir + "/captures.csv");
+  std::string line;
+  std::size_t rows = 0;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line.rfind("index,t_s,x_m,y_m,z_m,yaw_deg,sweep,d_true_m", 0), 0U) << line;
+  while (std::getline(csv, line)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, x.captures);
 }
 
 TEST(SimScenarios, GivenPlaneWall_WhenFlown_ThenInspectionBarMet) {

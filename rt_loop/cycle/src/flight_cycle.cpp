@@ -41,7 +41,7 @@ bool FlightCycle::init(const CycleConfig& cfg, const core::PlannerParams& params
   }
   times_ = {kNever, kNever, kNever};
   have_pose_ = have_scan_ = scan_pending_ = has_reference_ = false;
-  reference_is_view_ = need_plan_ = paused_ = false;
+  reference_is_view_ = reference_is_image_ = need_plan_ = paused_ = false;
   pose_resets_ = 0;
   cycle_ = 0;
   reference_send_failures_ = 0;
@@ -152,6 +152,7 @@ void FlightCycle::publish(std::int64_t now_ns, const core::MissionOutput& out) {
   }
   if (out.has_reference) {
     reference_is_view_ = true;
+    reference_is_image_ = out.view_poses;
     reference_ = out.reference;
     if (new_reference) {
       reference_t_ns_ = now_ns;
@@ -300,6 +301,7 @@ void FlightCycle::step(std::int64_t now_ns) {
   frame_.have_pose = have_pose_;
   frame_.has_reference = has_reference_;
   frame_.reference = reference_;
+  frame_.reference_is_view_pose = has_reference_ && reference_is_view_ && reference_is_image_;
   frame_.scan_sequence = scans_[planned_].meta.sequence;
   frame_.paused = paused_;
   if (io_.telemetry != nullptr) {

@@ -75,6 +75,7 @@ void FlightRecorder::drain_telemetry() {
         log_.reference(f.t_ns, f.reference);
       }
     }
+    reference_is_view_pose_ = f.reference_is_view_pose;
     state_ = f.state;
   }
 }
@@ -112,9 +113,10 @@ bool FlightRecorder::after_step(std::int64_t t_ns) {
   const Multirotor& vehicle = *rig_.vehicle;
   path_.push_back(vehicle.state().p_map_m);
   // An image is a view pose the vehicle really reached; only surface-relative view poses are
-  // images (TRANSIT and INSPECT), not the straight legs home. Overlaps pair images of one
-  // horizontal sweep (DESIGN 7.1): transit and vertical-switch images belong to none (-1).
-  if (have_reference_ && (state_ == core::MissionState::kTransit || state_ == core::MissionState::kInspect)) {
+  // images (TRANSIT and INSPECT), not the straight legs of a far transit or of the way home. Overlaps pair images of
+  // one horizontal sweep (DESIGN 7.1): transit and vertical-switch images belong to none (-1).
+  if (have_reference_ && reference_is_view_pose_ &&
+      (state_ == core::MissionState::kTransit || state_ == core::MissionState::kInspect)) {
     const int sweep = state_ == core::MissionState::kInspect && !vertical_switch_ ? sweep_id_ : -1;
     if (captures_.update(t_ns, vehicle.true_view_pose(), reference_id_, last_reference_, sweep) &&
         options_.write_files) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "saflip/sim/report/report.hpp"
+#include "saflip/sim/scoring/captures_csv.hpp"
 
 namespace saflip::sim {
 namespace {
@@ -102,6 +103,9 @@ bool write_flight_record_files(const SimMission& m, const World& world, const Fl
     return false;
   }
   const ScoringParams sp = scoring_params(m, record.camera);
+  if (!write_captures_csv(out_dir + "/captures.csv", record.captures, score, sp.d_view_m, kSimT0Ns, error)) {
+    return false;
+  }
   ReportData data;
   data.title = "saflip mission " + m.name;
   for (std::size_t i = 0; i < record.path.size(); i += 20) {

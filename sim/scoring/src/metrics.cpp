@@ -1,7 +1,8 @@
 #include "saflip/sim/scoring/metrics.hpp"
 
 #include <cmath>
-#include <fstream>
+
+#include "write_file.hpp"
 
 namespace saflip::sim {
 namespace {
@@ -46,18 +47,7 @@ nlohmann::json to_json(const MissionMetrics& m) {
 }
 
 bool write_metrics_json(const std::string& path, const MissionMetrics& m, std::string& error) {
-  std::ofstream f(path);
-  if (!f) {
-    error = path + ": cannot open for writing";
-    return false;
-  }
-  f << to_json(m).dump(2) << '\n';
-  f.close();
-  if (!f) {
-    error = path + ": write failed";
-    return false;
-  }
-  return true;
+  return detail::write_file(path, to_json(m).dump(2) + "\n", error);
 }
 
 }  // namespace saflip::sim

@@ -52,6 +52,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "saflip/core/horizon.hpp"
@@ -92,6 +93,10 @@ struct MissionOutput {
   /// The references behind `reference` (an accepted horizon, or the hold pose repeated N times).
   std::array<ViewPose, kMaxHorizon> references{};
   std::uint32_t reference_count = 0;
+  /// True when the references are view poses from the step rule (DESIGN 4.1), where the camera
+  /// holds d_view to the face; false for the straight legs of a far transit or RETURN and for a
+  /// hold. Images are taken only at view poses.
+  bool view_poses = false;
   /// The last candidate horizon and what safety said about it (also when refused).
   SafetyVerdict verdict{};
   StaleSensor stale = StaleSensor::kNone;
@@ -122,6 +127,14 @@ class Mission {
   void shift_clock(std::int64_t dt_ns);
   /// Back to IDLE, events kept (tests and benchmarks re-run a mission).
   void reset();
+
+  /// The highest floor point the last scan saw nearer than d_view (ScanProcessor::
+  /// near_floor_top_z_m), NaN for none. Until the next call, no view pose of saflip's rule goes
+  /// lower than d_view sin(beta/2) above it, plus the capture tolerance (0.5 m): lower, the floor
+  /// fills the bottom of the image nearer than the face (a row drawn 6 m over a pit floor put the
+  /// floor at 15.7 m in every image) and the image misses d_view however the vehicle stands. A
+  /// landmark below that height counts as reached at it. O(1), no allocation.
+  void set_view_floor(double near_floor_top_z_m);
 
   /// One planning cycle. `surface`: the surface of interest; `all_points`: every point of the
   /// same scan (safety's clearance set). No allocation; O(N) queries.
@@ -167,6 +180,7 @@ class Mission {
   [[nodiscard]] SignRule rule_toward(const Eigen::Vector3d& target_map_m) const;
   void new_target() { directions_ = Signs{0, 0}; }
   void plan_sweeps();
+  void update_leg_view();
   [[nodiscard]] const ViewParams& active_view() const;
   [[nodiscard]] bool plan_far_transit(const MissionInput& in, const NearestSource& surface);
   [[nodiscard]] Eigen::Vector3d target() const;
@@ -182,6 +196,8 @@ class Mission {
   ViewPose hold_pose_{};
   ViewPose start_{};
   double floor_z_m_ = 0.0;  // the route's lowest landmark height: no view step goes below it
+  double view_floor_z_m_ = -std::numeric_limits<double>::infinity();  // set_view_floor's bound
+  double sweep_base_z_m_ = 0.0;  // the height the intermediate sweeps start from (plan_sweeps)
   std::uint32_t landmark_ = 0;
   bool return_direct_ = false;
   Sweep sweep_ = Sweep::kNone;
@@ -191,6 +207,10 @@ class Mission {
   static constexpr std::uint32_t kMaxRiseSteps = 63;
   std::uint32_t rise_steps_ = 0;
   ViewParams leg_view_{};  // params_.view with the leg's vertical overlap (rise_steps_ > 0)
+  // The first full_climbs_ climbs of the leg are full_climb_m_ each, the rest rest_climb_m_.
+  std::uint32_t full_climbs_ = 0;
+  double full_climb_m_ = 0.0;
+  double rest_climb_m_ = 0.0;
   std::uint32_t sweep_targets_ = 0;
   std::uint32_t sweep_target_ = 0;
   bool transit_near_ = false;  // TRANSIT has reached the face: surface-relative from here on

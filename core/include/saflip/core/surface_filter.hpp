@@ -21,6 +21,7 @@
 //   - not on a floor: a point more than floor_min_below_m below the vehicle whose column (the
 //     rings a stride below and above it) slopes less than floor_slope_max - ground, bench floors
 //     and berms, told from faces of any angle by the organised scan's local slope.
+//   Of the floor points, the highest one nearer than d_view is kept (near_floor_top_z_m).
 // FilterMode::kNone keeps every finite point (the paper's raw behaviour).
 
 #include <Eigen/Core>
@@ -90,6 +91,10 @@ class ScanProcessor {
   [[nodiscard]] std::uint32_t refused_scans() const { return refused_; }
   /// Points of the last scan the cone kept and floor rejection dropped.
   [[nodiscard]] std::uint32_t floor_points() const { return floor_; }
+  /// The highest floor point of the last scan (map z) that lies inside the view cone nearer than
+  /// d_view, or NaN when there is none: a floor that close is in the image, nearer than the face
+  /// (the mission keeps its view poses high enough above it, see Mission::set_view_floor).
+  [[nodiscard]] float near_floor_top_z_m() const { return near_floor_top_z_m_; }
   /// Points the filter kept whose map coordinates were not finite (dropped), since init.
   [[nodiscard]] std::uint32_t non_finite_points() const { return non_finite_; }
 
@@ -98,6 +103,7 @@ class ScanProcessor {
   std::uint32_t capacity_ = 0;
   std::uint32_t size_ = 0, rings_ = 0, columns_ = 0, surface_columns_ = 0;
   std::uint32_t finite_ = 0, kept_ = 0, refused_ = 0, non_finite_ = 0, floor_ = 0;
+  float near_floor_top_z_m_ = 0.0F;
   bool avx2_ = false;  // the CPU runs the AVX2 build of the filter loop (checked in init)
 };
 

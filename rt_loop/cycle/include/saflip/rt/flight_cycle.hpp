@@ -90,11 +90,12 @@ struct TelemetryFrame {
   core::ViewPose vehicle{};
   bool has_reference = false;
   core::ViewPose reference{};
-  bool planned = false;           // the planner ran on a new scan this cycle
-  bool reached = false;           // the previous reference was reached this cycle
-  core::ViewPose reached_pose{};  // that reference (a capture candidate)
-  bool paused = false;            // the mission is paused (autopilot not in the companion's mode)
-  bool pose_reset = false;        // the pose estimate's reset epoch changed this cycle
+  bool reference_is_view_pose = false;  // a view pose of the step rule (an image), not a leg or a hold
+  bool planned = false;                 // the planner ran on a new scan this cycle
+  bool reached = false;                 // the previous reference was reached this cycle
+  core::ViewPose reached_pose{};        // that reference (a capture candidate)
+  bool paused = false;                  // the mission is paused (autopilot not in the companion's mode)
+  bool pose_reset = false;              // the pose estimate's reset epoch changed this cycle
   std::uint64_t scan_sequence = 0;
   std::uint32_t horizon_count = 0;
   std::array<core::ViewPose, core::kMaxHorizon> horizon{};
@@ -192,6 +193,9 @@ class FlightCycle {
   // False when reference_ is a hold the cycle made itself (paused, pose reset, commanded return
   // before its first plan): it is not a view pose and reaching it is no capture.
   bool reference_is_view_ = false;
+  // The mission's reference is a view pose of the step rule (MissionOutput::view_poses), not a
+  // straight transit or return leg: only there is an image taken.
+  bool reference_is_image_ = false;
   bool need_plan_ = false;  // plan on the next scan even though the reference is not reached
   bool paused_ = false;
   std::int64_t paused_since_ns_ = 0;

@@ -72,8 +72,9 @@ class FlightRecorder final : public SimObserver {
   std::uint32_t reference_id_ = 0;
   core::ViewPose last_reference_{};
   bool have_reference_ = false;
-  int sweep_id_ = 0;              // horizontal sweeps begun (the first needs no event)
-  bool vertical_switch_ = false;  // in a vertical overlap switch
+  bool reference_is_view_pose_ = false;  // the last reference is an image's view pose
+  int sweep_id_ = 0;                     // horizontal sweeps begun (the first needs no event)
+  bool vertical_switch_ = false;         // in a vertical overlap switch
   core::MissionState state_ = core::MissionState::kIdle;
   std::int64_t next_progress_ = kSimT0Ns;
   std::int64_t next_log_ = kSimT0Ns;
