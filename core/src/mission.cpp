@@ -108,6 +108,8 @@ void Mission::reset() {
   transit_near_ = false;
   view_floor_z_m_ = -std::numeric_limits<double>::infinity();
   sweep_base_z_m_ = 0.0;
+  lean_sum_ = 0.0;
+  lean_count_ = 0;
   has_finite_pose_ = false;
   horizon_.size = 0;
   out_.state = MissionState::kIdle;
@@ -307,6 +309,10 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
 void Mission::publish_horizon(std::int64_t t_ns) {
   const Signs& taken = horizon_.steps[0].decision.signs;
   note_sweep(taken, t_ns);
+  if (state_ == MissionState::kInspect && taken.h != 0) {
+    lean_sum_ += horizon_.steps[0].frame.nu_x.z();
+    ++lean_count_;
+  }
   if (taken.h != 0) {
     directions_.h = taken.h;
     sweep_h_ = taken.h;
@@ -349,7 +355,12 @@ void Mission::plan_sweeps() {
   // sweeps of 2 m (0.88 measured against gamma_V 0.8) for 3.33 m against 3.31; on the pits'
   // leaning faces the measured overlap is below the planned one, so the slack stays small.
   const double footprint_m = 2.0 * std::tan(params_.view.vfov_rad / 2.0) * params_.view.d_view_m;
-  const double steps = std::ceil(std::abs(rise_m) / (d_vov + 0.01 * footprint_m));
+  // The spacing itself is the height between two images from which the lower one keeps gamma_V
+  // of its rows in the upper one, on the face as the row just flown saw it (sweep_spacing_m).
+  const double spacing_m = sweep_spacing_m();
+  lean_sum_ = 0.0;
+  lean_count_ = 0;
+  const double steps = std::ceil(std::abs(rise_m) / (spacing_m + 0.01 * footprint_m));
   const double odd = std::max(3.0, std::fmod(steps, 2.0) == 0.0 ? steps + 1.0 : steps);
   static_assert(kMaxRiseSteps % 2 == 1);
   auto n = static_cast<std::uint32_t>(std::min(odd, double{kMaxRiseSteps}));
@@ -365,12 +376,30 @@ void Mission::plan_sweeps() {
   full_climbs_ = n;
   full_climb_m_ = even_m;
   rest_climb_m_ = even_m;
-  if (even_m < 0.9 * d_vov && static_cast<double>(majority) * d_vov <= rise_abs_m) {
+  if (even_m < 0.9 * spacing_m && static_cast<double>(majority) * spacing_m <= rise_abs_m) {
     full_climbs_ = majority;
-    full_climb_m_ = d_vov;
-    rest_climb_m_ = (rise_abs_m - static_cast<double>(majority) * d_vov) / static_cast<double>(n - majority);
+    full_climb_m_ = spacing_m;
+    rest_climb_m_ = (rise_abs_m - static_cast<double>(majority) * spacing_m) / static_cast<double>(n - majority);
   }
   update_leg_view();
+}
+
+double Mission::sweep_spacing_m() const {
+  // The camera looks level (roll and pitch references are zero). On a face leaning back at phi
+  // from the horizontal, a point at image coordinate t = tan(elevation) lies at height
+  // z(t) = L t / (1 - t cot(phi)) about the camera, L = d_view / sin(phi) the level distance to the
+  // face: the bottom rows hold less height than the top ones. The upper image, `spacing` higher,
+  // keeps the lower image's rows from t_c = tan(beta/2) (1 - 2 gamma_V) up (the rows are even in
+  // t), so spacing = z(t_c) - z(-tan(beta/2)). A vertical face gives d_vov; a 60 deg face 2.71 m
+  // for d_vov's 3.31 m (d_vov there kept 0.70 of the rows, measured). phi is the mean direction to
+  // the nearest point over the row just flown (nu_x.z = -cos(phi)); none flown: vertical.
+  const double t = std::tan(params_.view.vfov_rad / 2.0);
+  const double cos_phi = lean_count_ > 0 ? std::clamp(-lean_sum_ / static_cast<double>(lean_count_), 0.0, 0.9) : 0.0;
+  const double sin_phi = std::sqrt(1.0 - cos_phi * cos_phi);
+  const double cot_phi = cos_phi / sin_phi;
+  const double level_m = params_.view.d_view_m / sin_phi;
+  const auto z = [&](double ti) { return level_m * ti / (1.0 - ti * cot_phi); };
+  return z(t * (1.0 - 2.0 * params_.view.gamma_v)) - z(-t);
 }
 
 void Mission::update_leg_view() {

@@ -67,6 +67,27 @@ Eigen::Vector2d span_normal(const NearestSource& surface, const Eigen::Vector3d&
   return normal / len;
 }
 
+// A horizontal step holds the sweep's height. On a leaning face d_view along nu'_x also moves the
+// reference up or down (on a 60 deg face a 1 m distance error moves it 0.5 m): over a sweep of a
+// rough, receded pit face the height drifted by 1.5 m, the next climb then found its target within
+// half a step and did not climb, and adjacent sweeps ended up 0.3 m and 5 m apart instead of one
+// vertical step. The reference slides back to the sweep's height along the face (nu'_z, square to
+// the direction `nu_face` to its nearest point, so the distance stays d_view), by at most `max_m`
+// per step; facing a floor or a ceiling (nu'_z flatter than kMinClimbPerMetre) it stays.
+void hold_sweep_height(const Eigen::Vector3d& nu_face, double z_m, double max_m, Eigen::Vector3d& ref_m) {
+  const Eigen::Vector3d cross = kUp.cross(nu_face);
+  const double cross_norm = cross.norm();
+  if (!(cross_norm >= kDegenerateCross)) {
+    return;
+  }
+  const Eigen::Vector3d nu_z = nu_face.cross(cross / cross_norm);
+  if (!(nu_z.z() >= kMinClimbPerMetre)) {
+    return;
+  }
+  const double along_m = std::clamp((z_m - ref_m.z()) / nu_z.z(), -max_m, max_m);
+  ref_m += nu_z * along_m;
+}
+
 }  // namespace
 
 const char* to_string(StepStatus s) {
@@ -238,6 +259,9 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     step.d_ref_m = n;
     if (params.distance_at_ref && !paper && n > kMinSurfaceDistance_m) {
       step.ref.p_map_m = p_ref - v * (params.d_view_m / n);
+      if (rule.kind == SignRule::Kind::kTowardTarget && step.decision.signs.v == 0 && step.decision.signs.h != 0) {
+        hold_sweep_height(v / n, std::max(rule.target_map_m.z(), rule.min_z_m), 0.5 * step.d_vov_m, step.ref.p_map_m);
+      }
     }
     if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {
       step.ref.p_map_m.z() = rule.min_z_m;

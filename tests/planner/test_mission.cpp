@@ -168,6 +168,58 @@ TEST(Mission, GivenRowsOnlyTwoAndAHalfStepsApart_WhenFlown_ThenTwoSweepsAreOneSt
   EXPECT_NEAR(z[3], -8.0, 0.3);
 }
 
+// A face leaning back at 60 deg, x = 20 + z cot(60 deg): columns along y, rings up the slope.
+test::Scene leaning_60() {
+  test::Scene s;
+  const double cot = 1.0 / std::tan(60.0 * kDeg);
+  for (double y = -30.0; y <= 60.0 + 1e-9; y += 0.5) {
+    std::uint32_t rings = 0;
+    for (double z = -30.0; z <= 15.0 + 1e-9; z += 0.5) {
+      s.points.emplace_back(static_cast<float>(20.0 + z * cot), static_cast<float>(y), static_cast<float>(z));
+      ++rings;
+    }
+    s.rings = rings;
+    ++s.columns;
+  }
+  return s;
+}
+
+TEST(Mission, GivenAFaceLeaningBack60Deg_WhenSweepingBetweenRows_ThenSweepsHoldTheirHeightsAndAreSpacedForTheLean) {
+  // A level camera 20 m from a 60 deg face keeps gamma_V = 0.8 of its rows in an image 2.71 m
+  // higher, not d_vov = 3.31 m (Mission::sweep_spacing_m). Rows 9.9 m apart (three d_vov): the
+  // fewest odd count of 2.71 m climbs is 5, so three of 2.71 m and two of 0.89 m.
+  const test::Scene face = leaning_60();
+  const MissionRoute r =
+      route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -9.9), Vector3d(20, 0, -9.9)});
+  auto planner = std::make_unique<Planner>();
+  init(*planner, PlannerParams{}, r, face);
+  const test::Flight f = test::fly(*planner, face, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  const std::vector<double> z = sweeps_of(f).z;
+  ASSERT_EQ(z.size(), 6U);
+  for (std::size_t k = 1; k < 4; ++k) {
+    EXPECT_NEAR(z[k - 1] - z[k], 2.71, 0.3) << k;
+  }
+  EXPECT_NEAR(z[5], -9.9, 0.3);
+  // Along each sweep the height is held (d_view along nu'_x alone would move it with every
+  // distance correction on the leaning face).
+  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
+    const ViewPose& a = f.path[k];
+    const ViewPose& b = f.path[k + 1];
+    if (f.outputs[k].state == MissionState::kInspect && std::abs(b.p_map_m.y() - a.p_map_m.y()) >= 1.0) {
+      EXPECT_LT(std::abs(b.p_map_m.z() - a.p_map_m.z()), 0.3) << k;
+    }
+  }
+  // d_view held; the first step after each climb starts up to 0.4 m short (the climb along nu_z
+  // lands below its height and the sweep's first step slides back up to it).
+  int within_0_2 = 0;
+  for (const double d : f.inspect_distance_m) {
+    EXPECT_NEAR(d, 20.0, 0.5);
+    within_0_2 += std::abs(d - 20.0) <= 0.2 ? 1 : 0;
+  }
+  EXPECT_GE(within_0_2, static_cast<int>(f.inspect_distance_m.size()) * 8 / 10);
+}
+
 TEST(Mission, GivenARowDrawn6mOverAFloor_WhenFlown_ThenViewPosesStayHighEnoughToKeepTheFloorAtDViewOrFarther) {
   // Floor z = 0 up to the wall x = 20: from 6 m, the bottom of a 45 deg image holds the floor at
   // 6 / sin(22.5 deg) = 15.7 m. The row is flown at d_view sin(beta/2) + 0.5 = 8.15 m instead, and

@@ -181,6 +181,7 @@ class Mission {
   void new_target() { directions_ = Signs{0, 0}; }
   void plan_sweeps();
   void update_leg_view();
+  [[nodiscard]] double sweep_spacing_m() const;
   [[nodiscard]] const ViewParams& active_view() const;
   [[nodiscard]] bool plan_far_transit(const MissionInput& in, const NearestSource& surface);
   [[nodiscard]] Eigen::Vector3d target() const;
@@ -211,6 +212,10 @@ class Mission {
   std::uint32_t full_climbs_ = 0;
   double full_climb_m_ = 0.0;
   double rest_climb_m_ = 0.0;
+  // Sum and count of nu_x.z over the horizontal steps since the last leg was planned: the lean
+  // of the face the row saw (sweep_spacing_m).
+  double lean_sum_ = 0.0;
+  std::uint32_t lean_count_ = 0;
   std::uint32_t sweep_targets_ = 0;
   std::uint32_t sweep_target_ = 0;
   bool transit_near_ = false;  // TRANSIT has reached the face: surface-relative from here on
