@@ -6,6 +6,10 @@
 #include <limits>
 #include <new>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 namespace saflip::core {
 namespace {
 
@@ -15,76 +19,226 @@ struct BlockConstants {
   // The filter runs in the sensor frame: distances and angles do not change under a rigid
   // transform, so the vehicle position, the camera heading and `up` are moved into the sensor
   // frame once per scan instead of moving every point into map. Only kept points are transformed.
-  float x[3]{};   // vehicle position, sensor frame
-  float h[3]{};   // horizontal camera heading, sensor frame
-  float up[3]{};  // map up, sensor frame
+  float x[3]{};                // vehicle position, sensor frame
+  float h[3]{};                // horizontal camera heading, sensor frame
+  float up[3]{};               // map up, sensor frame
+  float floor_below_m = 0.0F;  // FloorTest::below_m: kept points lower than this may be floor
   SurfaceFilter f;
 };
 
-struct Block {
-  static constexpr std::uint32_t kSize = 64;
-  alignas(64) float sx[kSize], sy[kSize], sz[kSize];
-  alignas(64) std::uint32_t keep[kSize];    // all ones when kept, else 0
-  alignas(64) std::uint32_t finite[kSize];  // 1 when finite
+// What the filter says about one block: bit i for point i.
+struct BlockMasks {
+  std::uint64_t keep = 0;
+  // Kept points far enough below the vehicle for the floor test (is_floor's own first test, in
+  // its own arithmetic): only these need their column's slope.
+  std::uint64_t low = 0;
 };
 
-// The surface-of-interest tests (DESIGN 4.3), SoA and branch-free so the compiler vectorises the
-// loop. Same tests as SurfaceFilter::keep; a NaN coordinate fails every comparison.
-inline void filter_block_body(Block& b, std::uint32_t n, const BlockConstants& k) {
+constexpr std::uint32_t kBlockSize = 64;  // rings per block (one bit each in a block's mask)
+static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "the block loops read points as packed xyz floats");
+
+// Bits set in a block's mask. std::popcount is a libgcc call on x86-64's baseline (no POPCNT):
+// this is the same count inline.
+constexpr std::uint32_t count_bits(std::uint64_t v) {
+  v = v - ((v >> 1) & 0x5555555555555555ULL);
+  v = (v & 0x3333333333333333ULL) + ((v >> 2) & 0x3333333333333333ULL);
+  v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  return static_cast<std::uint32_t>((v * 0x0101010101010101ULL) >> 56);
+}
+
+// The surface-of-interest tests (DESIGN 4.3) on one point of the scan, sensor frame. Same tests
+// as SurfaceFilter::keep; a NaN coordinate fails every comparison. `finite` is set when no
+// coordinate is NaN or inf. The SSE loop below computes exactly these operations in the same
+// order, four points at a time, so a point gets the same verdict whichever path tests it.
+inline bool keep_point(float sx, float sy, float sz, const BlockConstants& k, bool& finite) {
   const SurfaceFilter& f = k.f;
-  const std::uint32_t keep_all = f.keep_all ? 1U : 0U;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const float sum = b.sx[i] + b.sy[i] + b.sz[i];
-    const std::uint32_t is_finite = static_cast<std::uint32_t>((sum - sum) == 0.0F);  // not NaN, not inf
-    const float rx = b.sx[i] - k.x[0];
-    const float ry = b.sy[i] - k.x[1];
-    const float rz = b.sz[i] - k.x[2];
-    const float r2 = rx * rx + ry * ry + rz * rz;
-    const float up = rx * k.up[0] + ry * k.up[1] + rz * k.up[2];
-    const float rxy2 = r2 - up * up;
-    const float along = rx * k.h[0] + ry * k.h[1] + rz * k.h[2];
-    const std::uint32_t in_cone =
-        static_cast<std::uint32_t>(along > 0.0F) & static_cast<std::uint32_t>(along * along >= f.cos2_h * rxy2) &
-        static_cast<std::uint32_t>(up * up <= f.tan2_v * rxy2) & static_cast<std::uint32_t>(r2 >= f.range_min2) &
-        static_cast<std::uint32_t>(r2 <= f.range_max2) & static_cast<std::uint32_t>(up >= f.ground_floor_m);
-    const std::uint32_t keep = is_finite & (keep_all | in_cone);
-    b.finite[i] = is_finite;
-    b.keep[i] = 0U - keep;
+  const float sum = sx + sy + sz;
+  finite = (sum - sum) == 0.0F;
+  const float rx = sx - k.x[0];
+  const float ry = sy - k.x[1];
+  const float rz = sz - k.x[2];
+  const float r2 = rx * rx + ry * ry + rz * rz;
+  const float up = rx * k.up[0] + ry * k.up[1] + rz * k.up[2];
+  const float rxy2 = r2 - up * up;
+  const float along = rx * k.h[0] + ry * k.h[1] + rz * k.h[2];
+  const bool in_cone = (along > 0.0F) & (along * along >= f.cos2_h * rxy2) & (up * up <= f.tan2_v * rxy2) &
+                       (r2 >= f.range_min2) & (r2 <= f.range_max2) & (up >= f.ground_floor_m);
+  return finite & (f.keep_all | in_cone);
+}
+
+// Eigen's R * p + t for one point, in Eigen's own order (a row times p is r0 p0 + (r1 p1 + r2 p2)),
+// so that the SSE lanes below, which must repeat the expression, stay bit-identical to it.
+inline Eigen::Vector3f to_map(const Eigen::Matrix3f& R, const Eigen::Vector3f& t, const float* xyz) {
+  return R * Eigen::Vector3f(xyz[0], xyz[1], xyz[2]) + t;
+}
+
+// Writes one point of a block that keeps something: in map when kept, else NaN. A finite sensor
+// point can still overflow in map (a corrupt 1e38 return with the filter off): it is dropped (the
+// caller counts it), so no non-finite point reaches the surface set. Returns true when written.
+inline bool write_point(const float* xyz, bool keep, const Eigen::Matrix3f& R, const Eigen::Vector3f& t, float* out) {
+  const Eigen::Vector3f p = to_map(R, t, xyz);
+  const bool written = keep & p.allFinite();
+  for (int a = 0; a < 3; ++a) {
+    out[a] = written ? p[a] : std::bit_cast<float>(kNanBits);
   }
+  return written;
 }
 
-// The same loop compiled twice: for the baseline x86-64 (SSE2) and for AVX2, picked at run time
-// (the NUC has AVX2; the build targets the baseline). Neither copy may fuse a multiply-add:
-// target("avx2") does not enable FMA, and without FMA neither GCC (-std=c++20 sets
-// -ffp-contract=off) nor clang (-ffp-contract=on contracts only into FMA instructions) can, so
-// both give identical results. Adding "fma" to the target would break that.
-void filter_block_generic(Block& b, std::uint32_t n, const BlockConstants& k) {
-  filter_block_body(b, n, k);
+#if defined(__SSE2__)
+// Four packed xyz points (12 floats) to x, y and z lanes, and back: five or seven shuffles
+// instead of twelve scalar moves each way.
+inline void load4(const float* f, __m128& x, __m128& y, __m128& z) {
+  const __m128 a = _mm_loadu_ps(f);      // x0 y0 z0 x1
+  const __m128 b = _mm_loadu_ps(f + 4);  // y1 z1 x2 y2
+  const __m128 c = _mm_loadu_ps(f + 8);  // z2 x3 y3 z3
+  const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
+  const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
+  x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
+  y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
+  z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
 }
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SAFLIP_FILTER_AVX2 1
-__attribute__((target("avx2"))) void filter_block_avx2(Block& b, std::uint32_t n, const BlockConstants& k) {
-  filter_block_body(b, n, k);
+
+inline void store4(float* f, __m128 x, __m128 y, __m128 z) {
+  const __m128 x0y0x1y1 = _mm_unpacklo_ps(x, y);
+  const __m128 x2y2x3y3 = _mm_unpackhi_ps(x, y);
+  const __m128 z0z0x1x1 = _mm_shuffle_ps(z, x0y0x1y1, _MM_SHUFFLE(2, 2, 0, 0));
+  const __m128 y1y1z1z1 = _mm_shuffle_ps(x0y0x1y1, z, _MM_SHUFFLE(1, 1, 3, 3));
+  const __m128 z2z3x3y3 = _mm_shuffle_ps(z, x2y2x3y3, _MM_SHUFFLE(3, 2, 3, 2));
+  _mm_storeu_ps(f, _mm_shuffle_ps(x0y0x1y1, z0z0x1x1, _MM_SHUFFLE(2, 0, 1, 0)));      // x0 y0 z0 x1
+  _mm_storeu_ps(f + 4, _mm_shuffle_ps(y1y1z1z1, x2y2x3y3, _MM_SHUFFLE(1, 0, 2, 0)));  // y1 z1 x2 y2
+  _mm_storeu_ps(f + 8, _mm_shuffle_ps(z2z3x3y3, z2z3x3y3, _MM_SHUFFLE(1, 3, 2, 0)));  // z2 x3 y3 z3
+}
+
+// 0 where the lane is NaN or inf, all ones where finite.
+inline __m128 finite_mask(__m128 v) {
+  const __m128 d = _mm_sub_ps(v, v);
+  return _mm_cmpeq_ps(d, d);
 }
 #endif
 
-bool cpu_has_avx2() {
-#ifdef SAFLIP_FILTER_AVX2
-  return __builtin_cpu_supports("avx2") != 0;
-#else
-  return false;
-#endif
-}
-
-void filter_block(Block& b, std::uint32_t n, const BlockConstants& k, bool avx2) {
-#ifdef SAFLIP_FILTER_AVX2
-  if (avx2) {
-    filter_block_avx2(b, n, k);
-    return;
+// Tests the `n` (<= 64) points of a block (packed xyz floats, straight from the scan: no copy)
+// and returns their masks; adds the finite points to `finite`. Four points per step with SSE2
+// (x86-64's baseline, so every x86 build runs this path), with one branch per step; other targets
+// and the last n % 4 points use keep_point, the same operations one point at a time. O(n).
+BlockMasks filter_block(const float* xyz, std::uint32_t n, const BlockConstants& k, std::uint32_t& finite) {
+  BlockMasks out;
+  std::uint64_t is_finite = 0;
+  std::uint32_t i = 0;
+#if defined(__SSE2__)
+  const SurfaceFilter& f = k.f;
+  const __m128 kx = _mm_set1_ps(k.x[0]), ky = _mm_set1_ps(k.x[1]), kz = _mm_set1_ps(k.x[2]);
+  const __m128 ux = _mm_set1_ps(k.up[0]), uy = _mm_set1_ps(k.up[1]), uz = _mm_set1_ps(k.up[2]);
+  const __m128 hx = _mm_set1_ps(k.h[0]), hy = _mm_set1_ps(k.h[1]), hz = _mm_set1_ps(k.h[2]);
+  const __m128 cos2_h = _mm_set1_ps(f.cos2_h), tan2_v = _mm_set1_ps(f.tan2_v);
+  const __m128 range_min2 = _mm_set1_ps(f.range_min2), range_max2 = _mm_set1_ps(f.range_max2);
+  const __m128 ground = _mm_set1_ps(f.ground_floor_m);
+  const __m128 neg_below = _mm_set1_ps(-k.floor_below_m);
+  if (f.keep_all) {
+    // FilterMode::kNone: every finite point is kept.
+    for (; i + 4 <= n; i += 4) {
+      __m128 sx;
+      __m128 sy;
+      __m128 sz;
+      load4(xyz + std::size_t{3} * i, sx, sy, sz);
+      is_finite |=
+          std::uint64_t{static_cast<std::uint32_t>(_mm_movemask_ps(finite_mask(_mm_add_ps(_mm_add_ps(sx, sy), sz))))}
+          << i;
+    }
+    out.keep = is_finite;  // no floor test in this mode: `low` stays empty
+  }
+  for (; i + 4 <= n; i += 4) {
+    __m128 sx;
+    __m128 sy;
+    __m128 sz;
+    load4(xyz + std::size_t{3} * i, sx, sy, sz);
+    const __m128 fin = finite_mask(_mm_add_ps(_mm_add_ps(sx, sy), sz));
+    is_finite |= std::uint64_t{static_cast<std::uint32_t>(_mm_movemask_ps(fin))} << i;
+    const __m128 rx = _mm_sub_ps(sx, kx);
+    const __m128 ry = _mm_sub_ps(sy, ky);
+    const __m128 rz = _mm_sub_ps(sz, kz);
+    const __m128 along = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, hx), _mm_mul_ps(ry, hy)), _mm_mul_ps(rz, hz));
+    const __m128 in_front = _mm_cmpgt_ps(along, _mm_setzero_ps());
+    // The cone only looks ahead, and a column of a spinning LiDAR is one azimuth: half of the
+    // scan's columns fail this first test as a whole (a branch that is almost always predicted),
+    // and their points are rejected without the remaining tests. The verdict is the same.
+    if (_mm_movemask_ps(in_front) == 0) {
+      continue;
+    }
+    const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, rx), _mm_mul_ps(ry, ry)), _mm_mul_ps(rz, rz));
+    const __m128 up = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, ux), _mm_mul_ps(ry, uy)), _mm_mul_ps(rz, uz));
+    const __m128 rxy2 = _mm_sub_ps(r2, _mm_mul_ps(up, up));
+    __m128 in_cone = _mm_and_ps(in_front, _mm_cmpge_ps(_mm_mul_ps(along, along), _mm_mul_ps(cos2_h, rxy2)));
+    in_cone = _mm_and_ps(in_cone, _mm_cmple_ps(_mm_mul_ps(up, up), _mm_mul_ps(tan2_v, rxy2)));
+    in_cone = _mm_and_ps(in_cone, _mm_cmpge_ps(r2, range_min2));
+    in_cone = _mm_and_ps(in_cone, _mm_cmple_ps(r2, range_max2));
+    in_cone = _mm_and_ps(in_cone, _mm_cmpge_ps(up, ground));
+    const __m128 kept = _mm_and_ps(fin, in_cone);
+    // is_floor's height is Eigen's dot, r_x u_x + (r_y u_y + r_z u_z): the same products, summed
+    // in that order, give the same float and so the same verdict.
+    const __m128 height = _mm_add_ps(_mm_mul_ps(rx, ux), _mm_add_ps(_mm_mul_ps(ry, uy), _mm_mul_ps(rz, uz)));
+    const __m128 low = _mm_and_ps(kept, _mm_cmplt_ps(height, neg_below));
+    out.keep |= std::uint64_t{static_cast<std::uint32_t>(_mm_movemask_ps(kept))} << i;
+    out.low |= std::uint64_t{static_cast<std::uint32_t>(_mm_movemask_ps(low))} << i;
   }
 #endif
-  (void)avx2;
-  filter_block_generic(b, n, k);
+  for (; i < n; ++i) {
+    bool point_finite = false;
+    const std::uint64_t kept = keep_point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], k, point_finite) ? 1U : 0U;
+    out.keep |= kept << i;
+    out.low |= kept << i;  // is_floor tests the height itself
+    is_finite |= std::uint64_t{point_finite} << i;
+  }
+  finite += count_bits(is_finite);
+  return out;
+}
+
+// Writes the `n` points of a block that keeps something to `out` (packed xyz): the kept points
+// (bits of `keep`) in map, NaN elsewhere, so the surface set stays an organised scan. Returns the
+// points written; overflowed points are dropped and added to `overflowed` (see write_point).
+// Branch-free, four points per step with SSE2, the rest with write_point. O(n).
+std::uint32_t write_block(const float* xyz, std::uint32_t n, std::uint64_t keep, const Eigen::Matrix3f& R,
+                          const Eigen::Vector3f& t, float* out, std::uint32_t& overflowed) {
+  std::uint64_t written_bits = 0;
+  std::uint32_t i = 0;
+#if defined(__SSE2__)
+  __m128 r[3][3];
+  __m128 tv[3];
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) {
+      r[row][col] = _mm_set1_ps(R(row, col));
+    }
+    tv[row] = _mm_set1_ps(t(row));
+  }
+  const __m128i lane_bits = _mm_setr_epi32(1, 2, 4, 8);
+  const __m128 nan = _mm_castsi128_ps(_mm_set1_epi32(static_cast<int>(kNanBits)));
+  for (; i + 4 <= n; i += 4) {
+    __m128 s[3];
+    load4(xyz + std::size_t{3} * i, s[0], s[1], s[2]);
+    __m128 p[3];
+    for (int row = 0; row < 3; ++row) {
+      p[row] = _mm_add_ps(
+          _mm_add_ps(_mm_mul_ps(r[row][0], s[0]), _mm_add_ps(_mm_mul_ps(r[row][1], s[1]), _mm_mul_ps(r[row][2], s[2]))),
+          tv[row]);
+    }
+    const __m128 fin = _mm_and_ps(_mm_and_ps(finite_mask(p[0]), finite_mask(p[1])), finite_mask(p[2]));
+    const auto bits = static_cast<std::int32_t>((keep >> i) & 0xFU);
+    const __m128 kept = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(bits), lane_bits), lane_bits));
+    const __m128 write = _mm_and_ps(kept, fin);
+    written_bits |= std::uint64_t{static_cast<std::uint32_t>(_mm_movemask_ps(write))} << i;
+    for (__m128& v : p) {
+      v = _mm_or_ps(_mm_and_ps(write, v), _mm_andnot_ps(write, nan));
+    }
+    store4(out + std::size_t{3} * i, p[0], p[1], p[2]);
+  }
+#endif
+  for (; i < n; ++i) {
+    written_bits |=
+        std::uint64_t{write_point(xyz + std::size_t{3} * i, ((keep >> i) & 1U) != 0U, R, t, out + std::size_t{3} * i)}
+        << i;
+  }
+  // Kept but not written: overflowed in map.
+  overflowed += count_bits(keep & ~written_bits);
+  return count_bits(written_bits);
 }
 
 // Floor rejection (DESIGN 4.3): the organised scan gives the surface's slope along a column for
@@ -152,7 +306,6 @@ bool ScanProcessor::init(std::uint32_t max_points) {
     return false;
   }
   capacity_ = max_points;
-  avx2_ = cpu_has_avx2();
   size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = non_finite_ = 0;
   return true;
 }
@@ -170,9 +323,9 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   }
   rings_ = rings;
   columns_ = columns;
-  // The filter runs on blocks of points laid out as separate x, y, z arrays: that loop has no
-  // branch and unit strides, so the compiler vectorises it. Columns that keep nothing (most of a
-  // spinning LiDAR's, outside the view cone) are never transformed or written.
+  // The filter reads the scan in blocks of one column's rings: it has no branch, so the compiler
+  // vectorises it, and it only marks points. Columns that keep nothing (most of a spinning
+  // LiDAR's, outside the view cone) are never transformed or written.
   const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
   const Eigen::Vector3f t = T_map_sensor.translation().cast<float>();
   const double heading = vehicle.yaw_rad + view.camera_yaw_rad;
@@ -195,31 +348,23 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   floor.stride = std::max(1U, rings / kRingsPerStride);
   floor.x = x_sensor;
   floor.up = up_sensor;
+  k.floor_below_m = floor.below_m;
   std::uint32_t floor_points = 0;
 
-  Block b{};  // zeroed once per scan (1.3 KB), so lanes past a short block's end are defined too
   std::uint32_t finite = 0;
   std::uint32_t kept = 0;
   std::uint32_t out_columns = 0;
+  std::uint32_t overflowed = 0;
   const Eigen::Vector3f* in = points_sensor.data();
   for (std::uint32_t c = 0; c < columns; ++c) {
     const Eigen::Vector3f* src = in + std::size_t{c} * rings;
     Eigen::Vector3f* dst = surface_.get() + std::size_t{out_columns} * rings;
     std::uint32_t column_kept = 0;
-    for (std::uint32_t r0 = 0; r0 < rings; r0 += Block::kSize) {
-      const std::uint32_t m = std::min(Block::kSize, rings - r0);
-      for (std::uint32_t i = 0; i < m; ++i) {
-        b.sx[i] = src[r0 + i].x();
-        b.sy[i] = src[r0 + i].y();
-        b.sz[i] = src[r0 + i].z();
-      }
-      filter_block(b, m, k, avx2_);
-      std::uint32_t block_kept = 0;
-      for (std::uint32_t i = 0; i < m; ++i) {
-        block_kept += b.keep[i] & 1U;
-        finite += b.finite[i];
-      }
-      if (block_kept == 0 && column_kept == 0) {
+    for (std::uint32_t r0 = 0; r0 < rings; r0 += kBlockSize) {
+      const std::uint32_t m = std::min(kBlockSize, rings - r0);
+      const BlockMasks masks = filter_block(src[r0].data(), m, k, finite);
+      std::uint64_t keep = masks.keep;
+      if (keep == 0 && column_kept == 0) {
         continue;  // nothing of this column so far: no need to write (the slot may be reused)
       }
       if (column_kept == 0 && r0 > 0) {
@@ -228,25 +373,17 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
           dst[i] = Eigen::Vector3f::Constant(std::bit_cast<float>(kNanBits));
         }
       }
-      block_kept = 0;
-      for (std::uint32_t i = 0; i < m; ++i) {
-        if (floor.on && (b.keep[i] & 1U) != 0U && is_floor(src, rings, r0 + i, floor)) {
-          b.keep[i] = 0U;
-          ++floor_points;
+      if (floor.on) {
+        // Only the kept points low enough to be floor, one set bit at a time.
+        for (std::uint64_t todo = masks.low; todo != 0; todo &= todo - 1) {
+          const auto i = static_cast<std::uint32_t>(std::countr_zero(todo));
+          if (is_floor(src, rings, r0 + i, floor)) {
+            keep &= ~(std::uint64_t{1} << i);
+            ++floor_points;
+          }
         }
-        const Eigen::Vector3f p = R * src[r0 + i] + t;
-        // A finite sensor point can still overflow in map (a corrupt 1e38 return with the filter
-        // off): it is dropped here and counted, so no non-finite point reaches the surface set.
-        const std::uint32_t overflowed = (b.keep[i] & 1U) & static_cast<std::uint32_t>(!p.allFinite());
-        non_finite_ += overflowed;
-        const std::uint32_t keep_bits = b.keep[i] & (0U - (1U - overflowed));
-        block_kept += keep_bits & 1U;
-        const auto select = [keep_bits](float v) {
-          return std::bit_cast<float>((std::bit_cast<std::uint32_t>(v) & keep_bits) | (kNanBits & ~keep_bits));
-        };
-        dst[r0 + i] = Eigen::Vector3f(select(p.x()), select(p.y()), select(p.z()));
       }
-      column_kept += block_kept;
+      column_kept += write_block(src[r0].data(), m, keep, R, t, dst[r0].data(), overflowed);
     }
     kept += column_kept;
     out_columns += column_kept > 0 ? 1U : 0U;
@@ -256,6 +393,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   finite_ = finite;
   kept_ = kept;
   floor_ = floor_points;
+  non_finite_ += overflowed;
   return true;
 }
 

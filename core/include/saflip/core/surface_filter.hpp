@@ -98,7 +98,6 @@ class ScanProcessor {
   std::uint32_t capacity_ = 0;
   std::uint32_t size_ = 0, rings_ = 0, columns_ = 0, surface_columns_ = 0;
   std::uint32_t finite_ = 0, kept_ = 0, refused_ = 0, non_finite_ = 0, floor_ = 0;
-  bool avx2_ = false;  // the CPU runs the AVX2 build of the filter loop (checked in init)
 };
 
 /// A point set indexed in the sensor frame, asked in map: queries are moved with T_sensor_map and
