@@ -6,9 +6,7 @@
 #include <limits>
 #include <new>
 
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
+#include "packed_xyz_sse.hpp"
 
 namespace saflip::core {
 namespace {
@@ -84,38 +82,6 @@ inline bool write_point(const float* xyz, bool keep, const Eigen::Matrix3f& R, c
   return written;
 }
 
-#if defined(__SSE2__)
-// Four packed xyz points (12 floats) to x, y and z lanes, and back: five or seven shuffles
-// instead of twelve scalar moves each way.
-inline void load4(const float* f, __m128& x, __m128& y, __m128& z) {
-  const __m128 a = _mm_loadu_ps(f);      // x0 y0 z0 x1
-  const __m128 b = _mm_loadu_ps(f + 4);  // y1 z1 x2 y2
-  const __m128 c = _mm_loadu_ps(f + 8);  // z2 x3 y3 z3
-  const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
-  const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
-  x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
-  y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
-  z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
-}
-
-inline void store4(float* f, __m128 x, __m128 y, __m128 z) {
-  const __m128 x0y0x1y1 = _mm_unpacklo_ps(x, y);
-  const __m128 x2y2x3y3 = _mm_unpackhi_ps(x, y);
-  const __m128 z0z0x1x1 = _mm_shuffle_ps(z, x0y0x1y1, _MM_SHUFFLE(2, 2, 0, 0));
-  const __m128 y1y1z1z1 = _mm_shuffle_ps(x0y0x1y1, z, _MM_SHUFFLE(1, 1, 3, 3));
-  const __m128 z2z3x3y3 = _mm_shuffle_ps(z, x2y2x3y3, _MM_SHUFFLE(3, 2, 3, 2));
-  _mm_storeu_ps(f, _mm_shuffle_ps(x0y0x1y1, z0z0x1x1, _MM_SHUFFLE(2, 0, 1, 0)));      // x0 y0 z0 x1
-  _mm_storeu_ps(f + 4, _mm_shuffle_ps(y1y1z1z1, x2y2x3y3, _MM_SHUFFLE(1, 0, 2, 0)));  // y1 z1 x2 y2
-  _mm_storeu_ps(f + 8, _mm_shuffle_ps(z2z3x3y3, z2z3x3y3, _MM_SHUFFLE(1, 3, 2, 0)));  // z2 x3 y3 z3
-}
-
-// 0 where the lane is NaN or inf, all ones where finite.
-inline __m128 finite_mask(__m128 v) {
-  const __m128 d = _mm_sub_ps(v, v);
-  return _mm_cmpeq_ps(d, d);
-}
-#endif
-
 // Tests the `n` (<= 64) points of a block (packed xyz floats, straight from the scan: no copy)
 // and returns their masks; adds the finite points to `finite`. Four points per step with SSE2
 // (x86-64's baseline, so every x86 build runs this path), with one branch per step; other targets
@@ -139,10 +105,10 @@ BlockMasks filter_block(const float* xyz, std::uint32_t n, const BlockConstants&
       __m128 sx;
       __m128 sy;
       __m128 sz;
-      load4(xyz + std::size_t{3} * i, sx, sy, sz);
-      is_finite |=
-          std::uint64_t{static_cast<std::uint32_t>(_mm_movemask_ps(finite_mask(_mm_add_ps(_mm_add_ps(sx, sy), sz))))}
-          << i;
+      sse::load4(xyz + std::size_t{3} * i, sx, sy, sz);
+      is_finite |= std::uint64_t{static_cast<std::uint32_t>(
+                       _mm_movemask_ps(sse::finite_mask(_mm_add_ps(_mm_add_ps(sx, sy), sz))))}
+                   << i;
     }
     out.keep = is_finite;  // no floor test in this mode: `low` stays empty
   }
@@ -150,8 +116,8 @@ BlockMasks filter_block(const float* xyz, std::uint32_t n, const BlockConstants&
     __m128 sx;
     __m128 sy;
     __m128 sz;
-    load4(xyz + std::size_t{3} * i, sx, sy, sz);
-    const __m128 fin = finite_mask(_mm_add_ps(_mm_add_ps(sx, sy), sz));
+    sse::load4(xyz + std::size_t{3} * i, sx, sy, sz);
+    const __m128 fin = sse::finite_mask(_mm_add_ps(_mm_add_ps(sx, sy), sz));
     is_finite |= std::uint64_t{static_cast<std::uint32_t>(_mm_movemask_ps(fin))} << i;
     const __m128 rx = _mm_sub_ps(sx, kx);
     const __m128 ry = _mm_sub_ps(sy, ky);
@@ -213,14 +179,14 @@ std::uint32_t write_block(const float* xyz, std::uint32_t n, std::uint64_t keep,
   const __m128 nan = _mm_castsi128_ps(_mm_set1_epi32(static_cast<int>(kNanBits)));
   for (; i + 4 <= n; i += 4) {
     __m128 s[3];
-    load4(xyz + std::size_t{3} * i, s[0], s[1], s[2]);
+    sse::load4(xyz + std::size_t{3} * i, s[0], s[1], s[2]);
     __m128 p[3];
     for (int row = 0; row < 3; ++row) {
       p[row] = _mm_add_ps(
           _mm_add_ps(_mm_mul_ps(r[row][0], s[0]), _mm_add_ps(_mm_mul_ps(r[row][1], s[1]), _mm_mul_ps(r[row][2], s[2]))),
           tv[row]);
     }
-    const __m128 fin = _mm_and_ps(_mm_and_ps(finite_mask(p[0]), finite_mask(p[1])), finite_mask(p[2]));
+    const __m128 fin = _mm_and_ps(_mm_and_ps(sse::finite_mask(p[0]), sse::finite_mask(p[1])), sse::finite_mask(p[2]));
     const auto bits = static_cast<std::int32_t>((keep >> i) & 0xFU);
     const __m128 kept = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(bits), lane_bits), lane_bits));
     const __m128 write = _mm_and_ps(kept, fin);
@@ -228,7 +194,7 @@ std::uint32_t write_block(const float* xyz, std::uint32_t n, std::uint64_t keep,
     for (__m128& v : p) {
       v = _mm_or_ps(_mm_and_ps(write, v), _mm_andnot_ps(write, nan));
     }
-    store4(out + std::size_t{3} * i, p[0], p[1], p[2]);
+    sse::store4(out + std::size_t{3} * i, p[0], p[1], p[2]);
   }
 #endif
   for (; i < n; ++i) {
