@@ -2,10 +2,7 @@
 #include <bit>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
-
+#include "packed_xyz_sse.hpp"
 #include "saflip/core/spatial_index.hpp"
 
 namespace saflip::core {
@@ -74,25 +71,49 @@ std::uint32_t leaves_generic(const Eigen::Vector3f* p, std::uint32_t rings, std:
 // same components (x y z x | y z x y | z x y z). A ring tile's box is therefore a 12-wide running
 // min/max over the tile's columns, reduced to 3 components once per tile.
 #if defined(__SSE2__)
-// Box of the 4-ring x `columns` tile starting at `f` (column stride `stride` floats). Returns the
-// number of points with a non-finite coordinate; those (NaN) never enter the box.
-inline std::uint32_t quad_tile_box(const float* f, std::size_t stride, std::uint32_t columns, Box3f& box) {
-  __m128 mn[3] = {_mm_set1_ps(kInf), _mm_set1_ps(kInf), _mm_set1_ps(kInf)};
-  __m128 mx[3] = {_mm_set1_ps(-kInf), _mm_set1_ps(-kInf), _mm_set1_ps(-kInf)};
+// Points of the 4-ring x `columns` tile starting at `f` with a non-finite coordinate, counted
+// exactly: one bit per lane, then per point.
+inline std::uint32_t quad_tile_bad_points(const float* f, std::size_t stride, std::uint32_t columns) {
   std::uint32_t bad_points = 0;
   for (std::uint32_t c = 0; c < columns; ++c, f += stride) {
     unsigned bad = 0;
     for (std::size_t k = 0; k < 3; ++k) {
       const __m128 v = _mm_loadu_ps(f + 4 * k);
-      // MINPS/MAXPS return their second operand when either is NaN: the accumulator survives.
-      mn[k] = _mm_min_ps(v, mn[k]);
-      mx[k] = _mm_max_ps(v, mx[k]);
-      const __m128 d = _mm_sub_ps(v, v);  // 0 when finite, NaN for NaN and +-inf
-      bad |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpunord_ps(d, d))) << (4U * static_cast<unsigned>(k));
+      bad |= static_cast<unsigned>(_mm_movemask_ps(sse::finite_mask(v)) ^ 0xF) << (4U * static_cast<unsigned>(k));
     }
     // One bit per point (bits 0, 3, 6, 9) set when any of its three lanes is bad; then their sum.
     const unsigned per_point = (bad | (bad >> 1) | (bad >> 2)) & 0x249U;
     bad_points += (per_point + (per_point >> 3) + (per_point >> 6) + (per_point >> 9)) & 0x7U;
+  }
+  return bad_points;
+}
+
+// Box of the 4-ring x `columns` tile starting at `f` (column stride `stride` floats). Returns the
+// number of points with a non-finite coordinate; those (NaN) never enter the box.
+inline std::uint32_t quad_tile_box(const float* f, std::size_t stride, std::uint32_t columns, Box3f& box) {
+  __m128 mn[3] = {_mm_set1_ps(kInf), _mm_set1_ps(kInf), _mm_set1_ps(kInf)};
+  __m128 mx[3] = {_mm_set1_ps(-kInf), _mm_set1_ps(-kInf), _mm_set1_ps(-kInf)};
+  // Lanes that were non-finite in some column, and in every column: a tile of a scan is nearly
+  // always wholly finite (the face) or wholly without returns (sky), and then these two give the
+  // count; only a mixed tile is counted point by point, in a second pass over it (in L1).
+  __m128 any_bad = _mm_setzero_ps();
+  __m128 all_bad = _mm_castsi128_ps(_mm_set1_epi32(-1));
+  const float* col = f;
+  for (std::uint32_t c = 0; c < columns; ++c, col += stride) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const __m128 v = _mm_loadu_ps(col + 4 * k);
+      // MINPS/MAXPS return their second operand when either is NaN: the accumulator survives.
+      mn[k] = _mm_min_ps(v, mn[k]);
+      mx[k] = _mm_max_ps(v, mx[k]);
+      const __m128 d = _mm_sub_ps(v, v);  // 0 when finite, NaN for NaN and +-inf
+      const __m128 bad = _mm_cmpunord_ps(d, d);
+      any_bad = _mm_or_ps(any_bad, bad);
+      all_bad = _mm_and_ps(all_bad, bad);
+    }
+  }
+  std::uint32_t bad_points = 0;
+  if (_mm_movemask_ps(any_bad) != 0) {
+    bad_points = _mm_movemask_ps(all_bad) == 0xF ? 4 * columns : quad_tile_bad_points(f, stride, columns);
   }
   alignas(16) float lo[12];
   alignas(16) float hi[12];
