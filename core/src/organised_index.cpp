@@ -286,6 +286,32 @@ void OrganisedIndex::scan_leaf(std::uint32_t leaf, const Eigen::Vector3f& q, Nei
   const std::uint32_t r1 = std::min(r0 + layout_.tile_rings, layout_.rings);
   const std::uint32_t c0 = tc * layout_.tile_columns;
   const std::uint32_t c1 = std::min(c0 + layout_.tile_columns, layout_.columns);
+#if defined(__SSE2__)
+  if (r1 - r0 == kPreferredTileRings) {
+    // A tile column is four consecutive points: their distances four at a time. Only a column
+    // holding a point nearer than the best so far can change it, and the scalar loop then takes
+    // its points in order, so the answer (ties included) is the one point-by-point search gives.
+    const __m128 qx = _mm_set1_ps(q.x());
+    const __m128 qy = _mm_set1_ps(q.y());
+    const __m128 qz = _mm_set1_ps(q.z());
+    for (std::uint32_t c = c0; c < c1; ++c) {
+      const std::uint32_t base = c * layout_.rings + r0;
+      const __m128 d2 = sse::distance_sq4(points_[base].data(), qx, qy, qz);
+      if (_mm_movemask_ps(_mm_cmplt_ps(d2, _mm_set1_ps(best.distance_sq_m2))) == 0) {
+        continue;  // NaN compares false, as below
+      }
+      alignas(16) float d[4];
+      _mm_store_ps(d, d2);
+      for (std::uint32_t r = 0; r < kPreferredTileRings; ++r) {
+        if (d[r] < best.distance_sq_m2) {
+          best.distance_sq_m2 = d[r];
+          best.index = base + r;
+        }
+      }
+    }
+    return;
+  }
+#endif
   for (std::uint32_t c = c0; c < c1; ++c) {
     const std::uint32_t base = c * layout_.rings;
     for (std::uint32_t r = r0; r < r1; ++r) {
@@ -306,6 +332,21 @@ bool OrganisedIndex::leaf_any_within(std::uint32_t leaf, const Eigen::Vector3f& 
   const std::uint32_t r1 = std::min(r0 + layout_.tile_rings, layout_.rings);
   const std::uint32_t c0 = tc * layout_.tile_columns;
   const std::uint32_t c1 = std::min(c0 + layout_.tile_columns, layout_.columns);
+#if defined(__SSE2__)
+  if (r1 - r0 == kPreferredTileRings) {
+    const __m128 qx = _mm_set1_ps(q.x());
+    const __m128 qy = _mm_set1_ps(q.y());
+    const __m128 qz = _mm_set1_ps(q.z());
+    const __m128 radius2 = _mm_set1_ps(r2);
+    for (std::uint32_t c = c0; c < c1; ++c) {
+      const __m128 d2 = sse::distance_sq4(points_[c * layout_.rings + r0].data(), qx, qy, qz);
+      if (_mm_movemask_ps(_mm_cmple_ps(d2, radius2)) != 0) {
+        return true;
+      }
+    }
+    return false;
+  }
+#endif
   for (std::uint32_t c = c0; c < c1; ++c) {
     const std::uint32_t base = c * layout_.rings;
     for (std::uint32_t r = r0; r < r1; ++r) {
