@@ -339,7 +339,8 @@ bool OrganisedIndex::leaf_any_within(std::uint32_t leaf, const Eigen::Vector3f& 
     const __m128 qz = _mm_set1_ps(q.z());
     const __m128 radius2 = _mm_set1_ps(r2);
     for (std::uint32_t c = c0; c < c1; ++c) {
-      const __m128 d2 = sse::distance_sq4(points_[c * layout_.rings + r0].data(), qx, qy, qz);
+      const std::uint32_t base = c * layout_.rings + r0;
+      const __m128 d2 = sse::distance_sq4(points_[base].data(), qx, qy, qz);
       if (_mm_movemask_ps(_mm_cmple_ps(d2, radius2)) != 0) {
         return true;
       }

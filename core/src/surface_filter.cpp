@@ -149,7 +149,8 @@ BlockMasks filter_block(const float* xyz, std::uint32_t n, const BlockConstants&
 #endif
   for (; i < n; ++i) {
     bool point_finite = false;
-    const std::uint64_t kept = keep_point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], k, point_finite) ? 1U : 0U;
+    const float* p = xyz + std::size_t{3} * i;
+    const std::uint64_t kept = keep_point(p[0], p[1], p[2], k, point_finite) ? 1U : 0U;
     out.keep |= kept << i;
     out.low |= kept << i;  // is_floor tests the height itself
     is_finite |= std::uint64_t{point_finite} << i;
