@@ -134,6 +134,10 @@ BlockMasks filter_block(const float* xyz, std::uint32_t n, const BlockConstants&
     const __m128 up = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, ux), _mm_mul_ps(ry, uy)), _mm_mul_ps(rz, uz));
     const __m128 rxy2 = _mm_sub_ps(r2, _mm_mul_ps(up, up));
     __m128 in_cone = _mm_and_ps(in_front, _mm_cmpge_ps(_mm_mul_ps(along, along), _mm_mul_ps(cos2_h, rxy2)));
+    // Likewise the columns in front but outside the horizontal field of view.
+    if (_mm_movemask_ps(in_cone) == 0) {
+      continue;
+    }
     in_cone = _mm_and_ps(in_cone, _mm_cmple_ps(_mm_mul_ps(up, up), _mm_mul_ps(tan2_v, rxy2)));
     in_cone = _mm_and_ps(in_cone, _mm_cmpge_ps(r2, range_min2));
     in_cone = _mm_and_ps(in_cone, _mm_cmple_ps(r2, range_max2));
