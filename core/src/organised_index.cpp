@@ -2,10 +2,7 @@
 #include <bit>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
-
+#include "packed_xyz_sse.hpp"
 #include "saflip/core/spatial_index.hpp"
 
 namespace saflip::core {
@@ -74,25 +71,49 @@ std::uint32_t leaves_generic(const Eigen::Vector3f* p, std::uint32_t rings, std:
 // same components (x y z x | y z x y | z x y z). A ring tile's box is therefore a 12-wide running
 // min/max over the tile's columns, reduced to 3 components once per tile.
 #if defined(__SSE2__)
-// Box of the 4-ring x `columns` tile starting at `f` (column stride `stride` floats). Returns the
-// number of points with a non-finite coordinate; those (NaN) never enter the box.
-inline std::uint32_t quad_tile_box(const float* f, std::size_t stride, std::uint32_t columns, Box3f& box) {
-  __m128 mn[3] = {_mm_set1_ps(kInf), _mm_set1_ps(kInf), _mm_set1_ps(kInf)};
-  __m128 mx[3] = {_mm_set1_ps(-kInf), _mm_set1_ps(-kInf), _mm_set1_ps(-kInf)};
+// Points of the 4-ring x `columns` tile starting at `f` with a non-finite coordinate, counted
+// exactly: one bit per lane, then per point.
+inline std::uint32_t quad_tile_bad_points(const float* f, std::size_t stride, std::uint32_t columns) {
   std::uint32_t bad_points = 0;
   for (std::uint32_t c = 0; c < columns; ++c, f += stride) {
     unsigned bad = 0;
     for (std::size_t k = 0; k < 3; ++k) {
       const __m128 v = _mm_loadu_ps(f + 4 * k);
-      // MINPS/MAXPS return their second operand when either is NaN: the accumulator survives.
-      mn[k] = _mm_min_ps(v, mn[k]);
-      mx[k] = _mm_max_ps(v, mx[k]);
-      const __m128 d = _mm_sub_ps(v, v);  // 0 when finite, NaN for NaN and +-inf
-      bad |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpunord_ps(d, d))) << (4U * static_cast<unsigned>(k));
+      bad |= static_cast<unsigned>(_mm_movemask_ps(sse::finite_mask(v)) ^ 0xF) << (4U * static_cast<unsigned>(k));
     }
     // One bit per point (bits 0, 3, 6, 9) set when any of its three lanes is bad; then their sum.
     const unsigned per_point = (bad | (bad >> 1) | (bad >> 2)) & 0x249U;
     bad_points += (per_point + (per_point >> 3) + (per_point >> 6) + (per_point >> 9)) & 0x7U;
+  }
+  return bad_points;
+}
+
+// Box of the 4-ring x `columns` tile starting at `f` (column stride `stride` floats). Returns the
+// number of points with a non-finite coordinate; those (NaN) never enter the box.
+inline std::uint32_t quad_tile_box(const float* f, std::size_t stride, std::uint32_t columns, Box3f& box) {
+  __m128 mn[3] = {_mm_set1_ps(kInf), _mm_set1_ps(kInf), _mm_set1_ps(kInf)};
+  __m128 mx[3] = {_mm_set1_ps(-kInf), _mm_set1_ps(-kInf), _mm_set1_ps(-kInf)};
+  // Lanes that were non-finite in some column, and in every column: a tile of a scan is nearly
+  // always wholly finite (the face) or wholly without returns (sky), and then these two give the
+  // count; only a mixed tile is counted point by point, in a second pass over it (in L1).
+  __m128 any_bad = _mm_setzero_ps();
+  __m128 all_bad = _mm_castsi128_ps(_mm_set1_epi32(-1));
+  const float* col = f;
+  for (std::uint32_t c = 0; c < columns; ++c, col += stride) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const __m128 v = _mm_loadu_ps(col + 4 * k);
+      // MINPS/MAXPS return their second operand when either is NaN: the accumulator survives.
+      mn[k] = _mm_min_ps(v, mn[k]);
+      mx[k] = _mm_max_ps(v, mx[k]);
+      const __m128 d = _mm_sub_ps(v, v);  // 0 when finite, NaN for NaN and +-inf
+      const __m128 bad = _mm_cmpunord_ps(d, d);
+      any_bad = _mm_or_ps(any_bad, bad);
+      all_bad = _mm_and_ps(all_bad, bad);
+    }
+  }
+  std::uint32_t bad_points = 0;
+  if (_mm_movemask_ps(any_bad) != 0) {
+    bad_points = _mm_movemask_ps(all_bad) == 0xF ? 4 * columns : quad_tile_bad_points(f, stride, columns);
   }
   alignas(16) float lo[12];
   alignas(16) float hi[12];
@@ -265,6 +286,32 @@ void OrganisedIndex::scan_leaf(std::uint32_t leaf, const Eigen::Vector3f& q, Nei
   const std::uint32_t r1 = std::min(r0 + layout_.tile_rings, layout_.rings);
   const std::uint32_t c0 = tc * layout_.tile_columns;
   const std::uint32_t c1 = std::min(c0 + layout_.tile_columns, layout_.columns);
+#if defined(__SSE2__)
+  if (r1 - r0 == kPreferredTileRings) {
+    // A tile column is four consecutive points: their distances four at a time. Only a column
+    // holding a point nearer than the best so far can change it, and the scalar loop then takes
+    // its points in order, so the answer (ties included) is the one point-by-point search gives.
+    const __m128 qx = _mm_set1_ps(q.x());
+    const __m128 qy = _mm_set1_ps(q.y());
+    const __m128 qz = _mm_set1_ps(q.z());
+    for (std::uint32_t c = c0; c < c1; ++c) {
+      const std::uint32_t base = c * layout_.rings + r0;
+      const __m128 d2 = sse::distance_sq4(points_[base].data(), qx, qy, qz);
+      if (_mm_movemask_ps(_mm_cmplt_ps(d2, _mm_set1_ps(best.distance_sq_m2))) == 0) {
+        continue;  // NaN compares false, as below
+      }
+      alignas(16) float d[4];
+      _mm_store_ps(d, d2);
+      for (std::uint32_t r = 0; r < kPreferredTileRings; ++r) {
+        if (d[r] < best.distance_sq_m2) {
+          best.distance_sq_m2 = d[r];
+          best.index = base + r;
+        }
+      }
+    }
+    return;
+  }
+#endif
   for (std::uint32_t c = c0; c < c1; ++c) {
     const std::uint32_t base = c * layout_.rings;
     for (std::uint32_t r = r0; r < r1; ++r) {
@@ -285,6 +332,22 @@ bool OrganisedIndex::leaf_any_within(std::uint32_t leaf, const Eigen::Vector3f& 
   const std::uint32_t r1 = std::min(r0 + layout_.tile_rings, layout_.rings);
   const std::uint32_t c0 = tc * layout_.tile_columns;
   const std::uint32_t c1 = std::min(c0 + layout_.tile_columns, layout_.columns);
+#if defined(__SSE2__)
+  if (r1 - r0 == kPreferredTileRings) {
+    const __m128 qx = _mm_set1_ps(q.x());
+    const __m128 qy = _mm_set1_ps(q.y());
+    const __m128 qz = _mm_set1_ps(q.z());
+    const __m128 radius2 = _mm_set1_ps(r2);
+    for (std::uint32_t c = c0; c < c1; ++c) {
+      const std::uint32_t base = c * layout_.rings + r0;
+      const __m128 d2 = sse::distance_sq4(points_[base].data(), qx, qy, qz);
+      if (_mm_movemask_ps(_mm_cmple_ps(d2, radius2)) != 0) {
+        return true;
+      }
+    }
+    return false;
+  }
+#endif
   for (std::uint32_t c = c0; c < c1; ++c) {
     const std::uint32_t base = c * layout_.rings;
     for (std::uint32_t r = r0; r < r1; ++r) {
