@@ -13,7 +13,6 @@ lidar: {model: vlp16, mount_rpy_deg: [0, 10, 0]}
 vehicle:
   start: [-30, -25, 10, 90]
   gust_std_mps: 0.3
-filter: {margin_deg: 0}
 geofence: {polygon: [[-80, -60], [80, -60], [80, -1], [-80, -1]], z_min_m: 2, z_max_m: 45}
 waypoints:
   qgc_plan: plane_wall.plan

@@ -12,9 +12,10 @@ vehicle:
   start: [-22, 30, 10, 0]
   gust_std_mps: 0.3
 filter: {margin_deg: 0}
-# The parent mission's planner key: with the default 20 m face span the face direction blends both
-# faces a corner apart and the images across the corner overlap by 0.63 (p5; `saflip sim run` on
-# this file gives the same), below the 0.65 bar. Issue 14 is to make the default work at corners.
+# With the default 20 m face span the face direction blends both faces a corner apart, and on this
+# short flight (few images, so p5 is the corner's) the images across the corner overlap by 0.61
+# (forward p5, `saflip sim run` on this file; 0.75 with 10 m). The 60 m parent mission meets the
+# bar with the defaults (0.73); making the default work on this one is still issue 14.
 planner: {face_span_m: 10}
 geofence: {polygon: [[-70, -70], [100, -70], [100, 100], [-70, 100]], z_min_m: 2, z_max_m: 45}
 waypoints:
