@@ -8,6 +8,6 @@ saflip_add_library(NAME saflip_sim_scoring
     src/ground_truth.cpp
     src/score.cpp
     src/metrics.cpp
-    src/captures_csv.cpp
+    src/image_scores_csv.cpp
   DEPENDS saflip_sim_world saflip_core nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS saflip_sim_common)

@@ -1,6 +1,6 @@
 // `saflip sim run [MISSION.yaml]`: the main job (DESIGN 7). Flies the mission (the shipped demo
 // when no file is given) in the simulator, writes out/<name>/{metrics.json, report.html,
-// captures.csv, flight.mcap} and prints a summary table. A progress line on a terminal, quiet otherwise.
+// image_scores.csv, flight.mcap} and prints a summary table. A progress line on a terminal, quiet otherwise.
 // `saflip sim batch SPEC [--seeds N] [--jobs J] [--shard I/N]`: missions x seeds (sim/batch),
 // one row per run in <out>/<spec name>/batch.{csv,json} and summary.html; exit 1 when a run fails
 // a bar. `saflip sim batch merge TABLE.json... --out DIR` joins shards' tables.
@@ -154,7 +154,7 @@ void print_run_summary(const char* command, const sim::SimMission& m, const sim:
               fmt(x.planner_cycle_us.p99, 1).c_str());
   std::printf("  %-34s %sx real time (%s s wall)\n", "simulation speed", fmt(x.sim_speedup, 1).c_str(),
               fmt(r.wall_s, 2).c_str());
-  std::printf("  %-34s %s/{metrics.json, report.html, captures.csv, flight.mcap}\n", "files", r.out_dir.c_str());
+  std::printf("  %-34s %s/{metrics.json, report.html, image_scores.csv, flight.mcap}\n", "files", r.out_dir.c_str());
 }
 
 void add_sim_command(CLI::App& app, int& exit_code) {

@@ -44,11 +44,11 @@ void expect_inspection_bar(const saflip::sim::SimMission& m, const saflip::sim::
   EXPECT_GE(x.forward_overlap.p5, gamma_h - 0.15);
   EXPECT_GE(x.coverage, 0.9);
   EXPECT_GE(x.min_clearance_m, m.mission.params.safety.clearance_min_m);
-  for (const char* f : {"metrics.json", "report.html", "captures.csv", "flight.mcap"}) {
+  for (const char* f : {"metrics.json", "report.html", "image_scores.csv", "flight.mcap"}) {
     EXPECT_TRUE(std::filesystem::exists(r.out_dir + "/" + f)) << f;
   }
-  // captures.csv: a header and one row per image.
-  std::ifstream csv(r.out_dir + "/captures.csv");
+  // image_scores.csv: a header and one row per image.
+  std::ifstream csv(r.out_dir + "/image_scores.csv");
   std::string line;
   std::size_t rows = 0;
   ASSERT_TRUE(std::getline(csv, line));

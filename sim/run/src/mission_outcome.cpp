@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "saflip/sim/report/report.hpp"
-#include "saflip/sim/scoring/captures_csv.hpp"
+#include "saflip/sim/scoring/image_scores_csv.hpp"
 
 namespace saflip::sim {
 namespace {
@@ -103,7 +103,7 @@ bool write_flight_record_files(const SimMission& m, const World& world, const Fl
     return false;
   }
   const ScoringParams sp = scoring_params(m, record.camera);
-  if (!write_captures_csv(out_dir + "/captures.csv", record.captures, score, sp.d_view_m, kSimT0Ns, error)) {
+  if (!write_image_scores_csv(out_dir + "/image_scores.csv", record.captures, score, sp.d_view_m, kSimT0Ns, error)) {
     return false;
   }
   ReportData data;

@@ -1,5 +1,5 @@
 #pragma once
-// One file written whole, with the error naming it (metrics.json, captures.csv). Host code:
+// One file written whole, with the error naming it (metrics.json, image_scores.csv). Host code:
 // allocates; one thread.
 
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "saflip/sim/scoring/captures_csv.hpp"
+#include "saflip/sim/scoring/image_scores_csv.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -19,8 +19,8 @@ void cell(std::ostringstream& f, const std::optional<double>& v) {
 
 }  // namespace
 
-bool write_captures_csv(const std::string& path, std::span<const Capture> captures, const FlightScore& score,
-                        double d_view_m, std::int64_t t0_ns, std::string& error) {
+bool write_image_scores_csv(const std::string& path, std::span<const Capture> captures, const FlightScore& score,
+                            double d_view_m, std::int64_t t0_ns, std::string& error) {
   std::ostringstream f;
   f << "index,t_s,x_m,y_m,z_m,yaw_deg,sweep,d_true_m,vd_error_m,forward_overlap,side_overlap\n";
   for (std::size_t i = 0; i < captures.size(); ++i) {
