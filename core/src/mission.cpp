@@ -13,6 +13,11 @@ bool finite_pose(const ViewPose& p) {
   return p.p_map_m.allFinite() && std::isfinite(p.yaw_rad);
 }
 
+// Height of a level image's footprint on a vertical face at d_view.
+double footprint_height_m(const ViewParams& v) {
+  return 2.0 * std::tan(v.vfov_rad / 2.0) * v.d_view_m;
+}
+
 }  // namespace
 
 const char* to_string(MissionState s) {
@@ -330,6 +335,10 @@ void Mission::plan_sweeps() {
   rise_steps_ = 0;
   sweep_targets_ = 0;
   sweep_target_ = 0;
+  // The spacing is that of the face the row just flown saw; the next row starts its own count.
+  const double spacing_m = sweep_spacing_m();
+  lean_sum_ = 0.0;
+  lean_count_ = 0;
   if (params_.view.rule == StepRule::kPaper || landmark_ < 2 || landmark_ >= route_.count) {
     return;
   }
@@ -350,26 +359,22 @@ void Mission::plan_sweeps() {
     return;
   }
   // n odd (the last intermediate sweep ends at b's end, below or above c), at least 3, and the
-  // fewest sweeps whose spacing |rise|/n loses at most 0.01 of side overlap against gamma_V
-  // (overlap is 1 - spacing / footprint). Strictly "at most d_vov" rounded a 10 m rise up to 5
-  // sweeps of 2 m (0.88 measured against gamma_V 0.8) for 3.33 m against 3.31; on the pits'
-  // leaning faces the measured overlap is below the planned one, so the slack stays small.
-  const double footprint_m = 2.0 * std::tan(params_.view.vfov_rad / 2.0) * params_.view.d_view_m;
-  // The spacing itself is the height between two images from which the lower one keeps gamma_V
-  // of its rows in the upper one, on the face as the row just flown saw it (sweep_spacing_m).
-  const double spacing_m = sweep_spacing_m();
-  lean_sum_ = 0.0;
-  lean_count_ = 0;
+  // fewest sweeps whose spacing |rise|/n loses at most 0.01 of side overlap against the sweep
+  // spacing (overlap is 1 - spacing / footprint). Strictly "at most d_vov" rounded a 10 m rise up
+  // to 5 sweeps of 2 m (0.88 measured against gamma_V 0.8) for 3.33 m against 3.31. The spacing
+  // itself is the height between two images from which the lower one keeps gamma_V of its rows in
+  // the upper one (sweep_spacing_m).
+  const double footprint_m = footprint_height_m(params_.view);
   const double steps = std::ceil(std::abs(rise_m) / (spacing_m + 0.01 * footprint_m));
   const double odd = std::max(3.0, std::fmod(steps, 2.0) == 0.0 ? steps + 1.0 : steps);
   static_assert(kMaxRiseSteps % 2 == 1);
   auto n = static_cast<std::uint32_t>(std::min(odd, double{kMaxRiseSteps}));
   rise_steps_ = n;
   sweep_targets_ = 2 * (n - 1);
-  // Evenly spaced, unless the odd count forced a climb the rise did not need and the spacing
-  // fell well below d_vov: an 8 m rise in 3 climbs of 2.67 m overlapped 0.86, past gamma_V's
-  // tolerance on every pair. Then the majority of climbs are d_vov and the rest share what is
-  // left: most adjacent sweeps overlap by gamma_V and the few others more.
+  // Evenly spaced, unless the odd count forced a climb the rise did not need and the even climbs
+  // fell well below the spacing: an 8 m rise in 3 climbs of 2.67 m overlapped 0.86, past
+  // gamma_V's tolerance on every pair. Then the majority of climbs are one spacing and the rest
+  // share what is left: most adjacent sweeps overlap by gamma_V and the few others more.
   const double rise_abs_m = std::abs(rise_m);
   const double even_m = rise_abs_m / static_cast<double>(n);
   const std::uint32_t majority = (n + 1) / 2;
@@ -404,12 +409,11 @@ double Mission::sweep_spacing_m() const {
 
 void Mission::update_leg_view() {
   // The view step climbs a whole d_vov: each climb flies with the vertical overlap whose step is
-  // that climb's spacing (<= d_vov, so >= gamma_V), and every sweep lands on its height.
+  // that climb's spacing (never less overlap than gamma_V), and every sweep lands on its height.
   const std::uint32_t climb = std::min(sweep_target_ / 2 + 1, rise_steps_);
   const double climb_m = climb <= full_climbs_ ? full_climb_m_ : rest_climb_m_;
-  const double footprint_m = 2.0 * std::tan(params_.view.vfov_rad / 2.0) * params_.view.d_view_m;
   leg_view_ = params_.view;
-  leg_view_.gamma_v = std::clamp(1.0 - climb_m / footprint_m, params_.view.gamma_v, 0.99);
+  leg_view_.gamma_v = std::clamp(1.0 - climb_m / footprint_height_m(params_.view), params_.view.gamma_v, 0.99);
 }
 
 const ViewParams& Mission::active_view() const {

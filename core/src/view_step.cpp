@@ -88,6 +88,12 @@ void hold_sweep_height(const Eigen::Vector3d& nu_face, double z_m, double max_m,
   ref_m += nu_z * along_m;
 }
 
+// The height a toward-target rule aims at: the target's, or the lowest a view pose may take when
+// the target is below it (no step goes lower, so the landmark is reached there).
+double aimed_z_m(const SignRule& rule) {
+  return std::max(rule.target_map_m.z(), rule.min_z_m);
+}
+
 }  // namespace
 
 const char* to_string(StepStatus s) {
@@ -173,10 +179,7 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
     out.reached = (abs_h <= radius_h && abs_v <= radius_v) || (out.signs.h == 0 && out.signs.v == 0);
     return out;
   }
-  // A target below the lowest height a view pose may take is aimed at that height: no step may
-  // go lower, so the landmark is reached there.
-  const Eigen::Vector3d to_target(to_target_raw.x(), to_target_raw.y(),
-                                  std::max(rule.target_map_m.z(), rule.min_z_m) - x_map_m.z());
+  const Eigen::Vector3d to_target(to_target_raw.x(), to_target_raw.y(), aimed_z_m(rule) - x_map_m.z());
   out.offset_h_m = (frame.has_face_left ? frame.face_left : frame.nu_y).dot(to_target);
   // On a face leaning back (a 70 deg bench face) nu_z leans into the rock, so nu_z.(W - x) also
   // counts part of the landmark's depth: a face receded 8 m moved the row 2.7 m up, and the bench
@@ -260,7 +263,7 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     if (params.distance_at_ref && !paper && n > kMinSurfaceDistance_m) {
       step.ref.p_map_m = p_ref - v * (params.d_view_m / n);
       if (rule.kind == SignRule::Kind::kTowardTarget && step.decision.signs.v == 0 && step.decision.signs.h != 0) {
-        hold_sweep_height(v / n, std::max(rule.target_map_m.z(), rule.min_z_m), 0.5 * step.d_vov_m, step.ref.p_map_m);
+        hold_sweep_height(v / n, aimed_z_m(rule), 0.5 * step.d_vov_m, step.ref.p_map_m);
       }
     }
     if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {

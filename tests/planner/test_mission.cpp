@@ -122,12 +122,17 @@ Sweeps sweeps_of(const test::Flight& f) {
   return s;
 }
 
+// A flight with the default parameters over `scene`, the ideal vehicle starting at `start`.
+test::Flight fly_defaults(const test::Scene& scene, const MissionRoute& r, const ViewPose& start, int max_cycles) {
+  auto planner = std::make_unique<Planner>();
+  EXPECT_TRUE(planner->init(PlannerParams{}, r, static_cast<std::uint32_t>(scene.points.size()), scene.rings));
+  return test::fly(*planner, scene, start, max_cycles);
+}
+
 TEST(Mission, GivenTwoRowsFarApart_WhenFlown_ThenSweepsBackAndForthOneVerticalStepApartOverTheRowsExtent) {
   const test::Scene wall = test::plane_x(20.0F, -30.0F, 60.0F, -30.0F, 12.0F, 0.5F);
   const MissionRoute r = route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -17), Vector3d(20, 0, -17)});
-  auto planner = std::make_unique<Planner>();
-  init(*planner, PlannerParams{}, r, wall);
-  const test::Flight f = test::fly(*planner, wall, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
+  const test::Flight f = fly_defaults(wall, r, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
   ASSERT_EQ(f.final_state, MissionState::kDone);
   EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 3);  // the intermediate sweeps are not landmarks
   const Sweeps sweeps = sweeps_of(f);
@@ -155,9 +160,7 @@ TEST(Mission, GivenRowsOnlyTwoAndAHalfStepsApart_WhenFlown_ThenTwoSweepsAreOneSt
   // on every pair. Two climbs of d_vov and the 1.38 m left keep most pairs at gamma_V.
   const test::Scene wall = test::plane_x(20.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);
   const MissionRoute r = route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -8), Vector3d(20, 0, -8)});
-  auto planner = std::make_unique<Planner>();
-  init(*planner, PlannerParams{}, r, wall);
-  const test::Flight f = test::fly(*planner, wall, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
+  const test::Flight f = fly_defaults(wall, r, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
   ASSERT_EQ(f.final_state, MissionState::kDone);
   const std::vector<double> z = sweeps_of(f).z;
   const double d_vov = 2.0 * std::tan(45.0 * kDeg / 2.0) * 20.0 * 0.2;
@@ -191,9 +194,7 @@ TEST(Mission, GivenAFaceLeaningBack60Deg_WhenSweepingBetweenRows_ThenSweepsHoldT
   const test::Scene face = leaning_60();
   const MissionRoute r =
       route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -9.9), Vector3d(20, 0, -9.9)});
-  auto planner = std::make_unique<Planner>();
-  init(*planner, PlannerParams{}, r, face);
-  const test::Flight f = test::fly(*planner, face, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
+  const test::Flight f = fly_defaults(face, r, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
   ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
   const std::vector<double> z = sweeps_of(f).z;
   ASSERT_EQ(z.size(), 6U);
@@ -227,9 +228,7 @@ TEST(Mission, GivenARowDrawn6mOverAFloor_WhenFlown_ThenViewPosesStayHighEnoughTo
   const test::Scene site = test::join(test::plane_z(0.0F, -30.0F, 19.5F, -30.0F, 60.0F, 0.5F),
                                       test::plane_x(20.0F, -30.0F, 60.0F, 0.0F, 30.0F, 0.5F));
   const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6)});
-  auto planner = std::make_unique<Planner>();
-  init(*planner, PlannerParams{}, r, site);
-  const test::Flight f = test::fly(*planner, site, ViewPose{Vector3d(0, -10, 6), 0.0}, 300);
+  const test::Flight f = fly_defaults(site, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 300);
   ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
   EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 1);
   const double lowest_m = 20.0 * std::sin(45.0 * kDeg / 2.0) + 0.5;

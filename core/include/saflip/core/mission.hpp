@@ -212,8 +212,8 @@ class Mission {
   std::uint32_t full_climbs_ = 0;
   double full_climb_m_ = 0.0;
   double rest_climb_m_ = 0.0;
-  // Sum and count of nu_x.z over the horizontal steps since the last leg was planned: the lean
-  // of the face the row saw (sweep_spacing_m).
+  // Sum and count of nu_x.z over the horizontal steps since the last landmark: the lean of the
+  // face the row just flown saw (sweep_spacing_m).
   double lean_sum_ = 0.0;
   std::uint32_t lean_count_ = 0;
   std::uint32_t sweep_targets_ = 0;
