@@ -112,6 +112,7 @@ void Mission::reset() {
   sweep_target_ = 0;
   transit_near_ = false;
   view_floor_z_m_ = -std::numeric_limits<double>::infinity();
+  floor_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
   sweep_base_z_m_ = 0.0;
   lean_sum_ = 0.0;
   lean_count_ = 0;
@@ -161,13 +162,21 @@ bool Mission::command_return(std::int64_t t_ns) {
   return true;
 }
 
-void Mission::set_view_floor(double near_floor_top_z_m) {
+void Mission::set_view_floor(double near_floor_top_z_m, double view_floor_top_z_m) {
   // The capture tolerance (DESIGN 7.1): a vehicle that stands within it of the view pose still
   // keeps the floor out of the image's near range.
   constexpr double kCaptureTolerance_m = 0.5;
+  // The held floor is the same floor while the scan sees one within d_view no lower than this
+  // under it (the pit floor's own roughness is 0.3 m).
+  constexpr double kFloorHoldBand_m = 1.0;
+  if (std::isfinite(near_floor_top_z_m)) {
+    floor_top_z_m_ = near_floor_top_z_m;
+  } else if (!(std::isfinite(view_floor_top_z_m) && view_floor_top_z_m >= floor_top_z_m_ - kFloorHoldBand_m)) {
+    floor_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
+  }
   view_floor_z_m_ =
-      std::isfinite(near_floor_top_z_m)
-          ? near_floor_top_z_m + params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0) + kCaptureTolerance_m
+      std::isfinite(floor_top_z_m_)
+          ? floor_top_z_m_ + params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0) + kCaptureTolerance_m
           : -std::numeric_limits<double>::infinity();
 }
 
@@ -302,7 +311,13 @@ void Mission::plan_straight(const ViewPose& from, const Eigen::Vector3d& target,
 
 SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   SignRule rule = SignRule::toward(target_map_m, params_.mission.locality_radius_m);
-  rule.vertical_phase = sweep_ == Sweep::kVertical;
+  // A climb between sweeps is a vertical leg from its first step: at the end of a sweep the
+  // vehicle may stand up to a step past the end, and the 19 m depth of the row's landmarks leaks
+  // into the horizontal offset through the face's rough direction (2.9 m at a 70 deg face's
+  // end): the half-step gate took that for a sweep, and the climb was flown as a horizontal step
+  // that slid up, half a climb and one station out of line with the sweep below.
+  const bool climbing = rise_steps_ > 0 && sweep_target_ % 2 == 0;
+  rule.vertical_phase = sweep_ == Sweep::kVertical || climbing;
   rule.h_direction = directions_.h;
   rule.v_direction = directions_.v;
   rule.sweep_h = sweep_h_;
@@ -390,21 +405,44 @@ void Mission::plan_sweeps() {
 }
 
 double Mission::sweep_spacing_m() const {
-  // The camera looks level (roll and pitch references are zero). On a face leaning back at phi
-  // from the horizontal, a point at image coordinate t = tan(elevation) lies at height
-  // z(t) = L t / (1 - t cot(phi)) about the camera, L = d_view / sin(phi) the level distance to the
-  // face: the bottom rows hold less height than the top ones. The upper image, `spacing` higher,
-  // keeps the lower image's rows from t_c = tan(beta/2) (1 - 2 gamma_V) up (the rows are even in
-  // t), so spacing = z(t_c) - z(-tan(beta/2)). A vertical face gives d_vov; a 60 deg face 2.71 m
-  // for d_vov's 3.31 m (d_vov there kept 0.70 of the rows, measured). phi is the mean direction to
-  // the nearest point over the row just flown (nu_x.z = -cos(phi)); none flown: vertical.
-  const double t = std::tan(params_.view.vfov_rad / 2.0);
+  // The camera looks level (roll and pitch references are zero); the face leans back at phi from
+  // the horizontal, c = cot(phi), and two sweeps `s` apart both hold d_view, so the upper camera
+  // stands s up and s c nearer the rock. A ray at image coordinates (u, t) (tangents, pinhole:
+  // the image's rows and columns are even in them) meets the face at range
+  // lambda(t) = L / (1 - t c), L = d_view / sin(phi) the level distance, height lambda t. The
+  // upper image keeps the lower image's rows from t_min up, where its own bottom row meets the
+  // face (height s + z(-T), T = tan(beta/2)), and of each row only the columns within its own
+  // narrower footprint: 1 - s c / lambda(t) of them. The spacing is the s whose kept share,
+  // (1/2T) * integral_{t_min}^{T} (1 - s c / lambda(t)) dt, is gamma_V. On a vertical face that
+  // is d_vov; on a 70 deg face 2.33 m (rows alone gave 2.81 m, and the flown pairs overlapped
+  // 0.76 instead of 0.80 - the columns lost are the difference); the other way round (the upper
+  // image first) keeps every column, so this is the lesser overlap of the two. phi is the mean
+  // direction to the nearest point over the row just flown (nu_x.z = -cos(phi)); none flown:
+  // vertical.
+  const double T = std::tan(params_.view.vfov_rad / 2.0);
   const double cos_phi = lean_count_ > 0 ? std::clamp(-lean_sum_ / static_cast<double>(lean_count_), 0.0, 0.9) : 0.0;
   const double sin_phi = std::sqrt(1.0 - cos_phi * cos_phi);
-  const double cot_phi = cos_phi / sin_phi;
+  const double c = cos_phi / sin_phi;
   const double level_m = params_.view.d_view_m / sin_phi;
-  const auto z = [&](double ti) { return level_m * ti / (1.0 - ti * cot_phi); };
-  return z(t * (1.0 - 2.0 * params_.view.gamma_v)) - z(-t);
+  const auto z_of_t = [&](double t) { return level_m * t / (1.0 - t * c); };
+  const auto t_of_z = [&](double z) { return z / (level_m + z * c); };
+  const auto kept = [&](double s) {
+    const double t_min = t_of_z(s + z_of_t(-T));
+    if (!(t_min < T)) {
+      return 0.0;
+    }
+    const double rows = T - t_min;
+    const double lost = (s * c / level_m) * (rows - 0.5 * c * (T * T - t_min * t_min));
+    return (rows - lost) / (2.0 * T);
+  };
+  // kept() falls from 1 at s = 0 to 0 at one footprint: bisect (60 halvings reach double precision).
+  double lo = 0.0;
+  double hi = footprint_height_m(params_.view) / sin_phi;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (kept(mid) > params_.view.gamma_v ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 void Mission::update_leg_view() {

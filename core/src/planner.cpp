@@ -23,7 +23,7 @@ const MissionOutput& Planner::cycle(const ScanView& scan, const MissionInput& in
   const OrganisedSource surface(surface_index_, scan_.surface_map());
   const OrganisedSource all_sensor(all_index_, scan.points_sensor);
   const SensorFrameSource all(all_sensor, scan.T_map_sensor);
-  mission_.set_view_floor(scan_.near_floor_top_z_m());
+  mission_.set_view_floor(scan_.near_floor_top_z_m(), scan_.view_floor_top_z_m());
   return mission_.update(in, surface, all);
 }
 

@@ -279,6 +279,7 @@ bool ScanProcessor::init(std::uint32_t max_points) {
   capacity_ = max_points;
   size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = non_finite_ = 0;
   near_floor_top_z_m_ = std::numeric_limits<float>::quiet_NaN();
+  view_floor_top_z_m_ = std::numeric_limits<float>::quiet_NaN();
   return true;
 }
 
@@ -291,6 +292,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   if (capacity_ == 0 || n == 0 || n > capacity_ || points_sensor.size() != n || !pose_finite) {
     size_ = rings_ = columns_ = surface_columns_ = finite_ = kept_ = floor_ = 0;
     near_floor_top_z_m_ = std::numeric_limits<float>::quiet_NaN();
+    view_floor_top_z_m_ = std::numeric_limits<float>::quiet_NaN();
     ++refused_;
     return false;
   }
@@ -323,8 +325,14 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   floor.up = up_sensor;
   k.floor_below_m = floor.below_m;
   std::uint32_t floor_points = 0;
-  const float near_floor_r2 = static_cast<float>(view.d_view_m * view.d_view_m);
+  // A floor only spoils the image when it is nearer than the face by more than the VD tolerance:
+  // the berm right behind a bench crest the vehicle holds d_view to lies at about d_view too, and
+  // counting it (the pit's berm at z = 12 m) lifted every sweep above the crest to 20 m.
+  const double near_floor_m = std::max(0.0, view.d_view_m - kNearFloorMargin_m);
+  const auto near_floor_r2 = static_cast<float>(near_floor_m * near_floor_m);
+  const auto view_floor_r2 = static_cast<float>(view.d_view_m * view.d_view_m);
   float near_floor_top_z = -std::numeric_limits<float>::infinity();
+  float view_floor_top_z = -std::numeric_limits<float>::infinity();
 
   std::uint32_t finite = 0;
   std::uint32_t kept = 0;
@@ -355,8 +363,13 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
           if (is_floor(src, rings, r0 + i, floor)) {
             keep &= ~(std::uint64_t{1} << i);
             ++floor_points;
-            if ((src[r0 + i] - x_sensor).squaredNorm() < near_floor_r2) {
-              near_floor_top_z = std::max(near_floor_top_z, (R * src[r0 + i] + t).z());
+            const float r2 = (src[r0 + i] - x_sensor).squaredNorm();
+            if (r2 < view_floor_r2) {
+              const float z = (R * src[r0 + i] + t).z();
+              view_floor_top_z = std::max(view_floor_top_z, z);
+              if (r2 < near_floor_r2) {
+                near_floor_top_z = std::max(near_floor_top_z, z);
+              }
             }
           }
         }
@@ -372,6 +385,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   kept_ = kept;
   floor_ = floor_points;
   near_floor_top_z_m_ = std::isfinite(near_floor_top_z) ? near_floor_top_z : std::numeric_limits<float>::quiet_NaN();
+  view_floor_top_z_m_ = std::isfinite(view_floor_top_z) ? view_floor_top_z : std::numeric_limits<float>::quiet_NaN();
   non_finite_ += overflowed;
   return true;
 }

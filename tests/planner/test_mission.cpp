@@ -188,9 +188,10 @@ test::Scene leaning_60() {
 }
 
 TEST(Mission, GivenAFaceLeaningBack60Deg_WhenSweepingBetweenRows_ThenSweepsHoldTheirHeightsAndAreSpacedForTheLean) {
-  // A level camera 20 m from a 60 deg face keeps gamma_V = 0.8 of its rows in an image 2.71 m
-  // higher, not d_vov = 3.31 m (Mission::sweep_spacing_m). Rows 9.9 m apart (three d_vov): the
-  // fewest odd count of 2.71 m climbs is 5, so three of 2.71 m and two of 0.89 m.
+  // A level camera 20 m from a 60 deg face keeps gamma_V = 0.8 of its surface hits in an image
+  // 2.09 m higher, not d_vov = 3.31 m (Mission::sweep_spacing_m: 2.71 m keeps 0.8 of its rows,
+  // but the upper image, nearer the rock, sees less of each row). Rows 9.9 m apart (three d_vov):
+  // the fewest odd count of 2.09 m climbs is 5, and 5 even climbs of 1.98 m are within 0.9 of it.
   const test::Scene face = leaning_60();
   const MissionRoute r =
       route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -9.9), Vector3d(20, 0, -9.9)});
@@ -198,8 +199,8 @@ TEST(Mission, GivenAFaceLeaningBack60Deg_WhenSweepingBetweenRows_ThenSweepsHoldT
   ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
   const std::vector<double> z = sweeps_of(f).z;
   ASSERT_EQ(z.size(), 6U);
-  for (std::size_t k = 1; k < 4; ++k) {
-    EXPECT_NEAR(z[k - 1] - z[k], 2.71, 0.3) << k;
+  for (std::size_t k = 1; k < z.size(); ++k) {
+    EXPECT_NEAR(z[k - 1] - z[k], 9.9 / 5.0, 0.2) << k;
   }
   EXPECT_NEAR(z[5], -9.9, 0.3);
   // Along each sweep the height is held (d_view along nu'_x alone would move it with every
@@ -247,6 +248,36 @@ TEST(Mission, GivenARowDrawn6mOverAFloor_WhenFlown_ThenViewPosesStayHighEnoughTo
   const Sweeps sweeps = sweeps_of(f);
   ASSERT_FALSE(sweeps.z.empty());
   EXPECT_NEAR(sweeps.z.front(), lowest_m, 0.3);
+}
+
+// The same row over a floor that only the bottom of the scan's cone reaches, as a tilted LiDAR
+// sees a pit floor: a strip 17.8-19.5 m in front of the vehicle. From 6 m it lies 18.8 m away
+// (near: the bound is set); from the bound's 8.15 m, 19.6 m (within d_view, no longer near).
+// The bound holds while the floor is still seen within d_view: released there, the row sank back
+// to 6 m, found the floor near again and climbed, over and over.
+TEST(Mission, GivenAFloorSeenNearOnlyFromBelowTheBound_WhenFlown_ThenTheBoundHoldsAtItsHeight) {
+  const test::Scene site = test::join(test::plane_z(0.0F, 17.8F, 19.5F, -30.0F, 60.0F, 0.5F),
+                                      test::plane_x(20.0F, -30.0F, 60.0F, 0.0F, 30.0F, 0.5F));
+  const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6)});
+  const test::Flight f = fly_defaults(site, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 300);
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  const double lowest_m = 20.0 * std::sin(45.0 * kDeg / 2.0) + 0.5;
+  bool bound_set = false;
+  int inspect = 0;
+  for (std::size_t k = 0; k < f.outputs.size(); ++k) {
+    const core::MissionOutput& o = f.outputs[k];
+    if (o.state != MissionState::kInspect || !o.view_poses) {
+      continue;
+    }
+    ++inspect;
+    const double z = o.reference.p_map_m.z();
+    bound_set = bound_set || z >= lowest_m - 1e-6;
+    if (bound_set) {
+      EXPECT_GE(z, lowest_m - 1e-6) << k;
+    }
+  }
+  EXPECT_TRUE(bound_set);
+  EXPECT_GT(inspect, 5);
 }
 
 TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {

@@ -242,18 +242,33 @@ TEST(SurfaceFilter, GivenVehicleLowOverTheBenchFloor_WhenFloorRejectionIsOn_Then
   }
 }
 
+// A floor whose nearest point lies within a metre of d_view - the berm right behind a bench crest
+// the vehicle holds d_view to: it is no nearer than the face in the image, so it does not set the
+// mission's floor bound (near_floor_top_z_m), only holds one (view_floor_top_z_m).
+TEST(ScanProcessor, GivenAFloorJustInsideDView_WhenProcessing_ThenItIsReportedWithinDViewButNotAsNear) {
+  const test::Scene strip = test::plane_z(0.0F, 19.2F, 30.0F, -30.0F, 30.0F, 0.5F);
+  const ViewPose vehicle{Vector3d(0, 0, 3), 0.0};  // nearest floor point sqrt(19.2^2 + 3^2) = 19.43 m
+  Processed p;
+  process(p, strip, vehicle, FilterParams{});
+  EXPECT_GT(p.scan.floor_points(), 100U);
+  EXPECT_TRUE(std::isnan(p.scan.near_floor_top_z_m()));
+  EXPECT_NEAR(p.scan.view_floor_top_z_m(), 0.0F, 1e-6F);
+}
+
 TEST(ScanProcessor, GivenAFloorInsideDView_WhenProcessing_ThenItsTopIsReportedAndNoneWhenAllFloorIsFarther) {
   const test::Scene s = bench();
   const ViewPose vehicle{Vector3d(0, 0, 3), 0.0};
   Processed p;
   process(p, s, vehicle, FilterParams{});
   EXPECT_NEAR(p.scan.near_floor_top_z_m(), 0.0F, 1e-6F);
+  EXPECT_NEAR(p.scan.view_floor_top_z_m(), 0.0F, 1e-6F);
   // The same scan with a 2 m viewing distance: every floor point is farther than that.
   ViewParams near;
   near.d_view_m = 2.0;
   ASSERT_TRUE(p.scan.process(s.points, s.rings, s.columns, core::Transform::Identity(), vehicle, near, FilterParams{}));
   EXPECT_GT(p.scan.floor_points(), 100U);
   EXPECT_TRUE(std::isnan(p.scan.near_floor_top_z_m()));
+  EXPECT_TRUE(std::isnan(p.scan.view_floor_top_z_m()));
   // Floor rejection off: nothing is floor.
   FilterParams off;
   off.floor_slope_max_rad = 0.0;

@@ -128,13 +128,18 @@ class Mission {
   /// Back to IDLE, events kept (tests and benchmarks re-run a mission).
   void reset();
 
-  /// The highest floor point the last scan saw nearer than d_view (ScanProcessor::
-  /// near_floor_top_z_m), NaN for none. Until the next call, no view pose of saflip's rule goes
-  /// lower than d_view sin(beta/2) above it, plus the capture tolerance (0.5 m): lower, the floor
-  /// fills the bottom of the image nearer than the face (a row drawn 6 m over a pit floor put the
-  /// floor at 15.7 m in every image) and the image misses d_view however the vehicle stands. A
-  /// landmark below that height counts as reached at it. O(1), no allocation.
-  void set_view_floor(double near_floor_top_z_m);
+  /// The floor under the view (ScanProcessor): `near_floor_top_z_m`, the highest floor point the
+  /// last scan saw nearer than d_view - kNearFloorMargin_m, and `view_floor_top_z_m`, the highest
+  /// nearer than d_view; NaN for none. A near floor sets the bound: no view pose of saflip's rule
+  /// goes lower than d_view sin(beta/2) above it, plus the capture tolerance (0.5 m) - lower, the
+  /// floor fills the bottom of the image nearer than the face (a row drawn 6 m over a pit floor
+  /// put the floor at 15.7 m in every image) and the image misses d_view however the vehicle
+  /// stands. The bound stays while the floor is still seen within d_view no more than
+  /// kFloorHoldBand_m below it: from the bound's own height the floor is no longer near, and
+  /// without the hold the vehicle sank back and climbed again every few seconds. A berm behind a
+  /// bench crest held at d_view lies no nearer than the crest, so it never sets the bound. A
+  /// landmark below the bound counts as reached at it. O(1), no allocation.
+  void set_view_floor(double near_floor_top_z_m, double view_floor_top_z_m);
 
   /// One planning cycle. `surface`: the surface of interest; `all_points`: every point of the
   /// same scan (safety's clearance set). No allocation; O(N) queries.
@@ -198,6 +203,7 @@ class Mission {
   ViewPose start_{};
   double floor_z_m_ = 0.0;  // the route's lowest landmark height: no view step goes below it
   double view_floor_z_m_ = -std::numeric_limits<double>::infinity();  // set_view_floor's bound
+  double floor_top_z_m_ = std::numeric_limits<double>::quiet_NaN();   // the floor it holds above
   double sweep_base_z_m_ = 0.0;  // the height the intermediate sweeps start from (plan_sweeps)
   std::uint32_t landmark_ = 0;
   bool return_direct_ = false;

@@ -21,7 +21,8 @@
 //   - not on a floor: a point more than floor_min_below_m below the vehicle whose column (the
 //     rings a stride below and above it) slopes less than floor_slope_max - ground, bench floors
 //     and berms, told from faces of any angle by the organised scan's local slope.
-//   Of the floor points, the highest one nearer than d_view is kept (near_floor_top_z_m).
+//   Of the floor points, the highest one nearer than d_view - kNearFloorMargin_m is kept
+//   (near_floor_top_z_m), and the highest one nearer than d_view (view_floor_top_z_m).
 // FilterMode::kNone keeps every finite point (the paper's raw behaviour).
 
 #include <Eigen/Core>
@@ -35,6 +36,10 @@
 #include "saflip/core/pose.hpp"
 
 namespace saflip::core {
+
+/// A floor point counts as near (ScanProcessor::near_floor_top_z_m) when it is this much nearer
+/// than d_view: the capture tolerance (0.5 m) plus as much again for the vehicle's distance error.
+inline constexpr double kNearFloorMargin_m = 1.0;
 
 /// The filter's thresholds, precomputed once per parameter set (no trig in the per-point loop).
 struct SurfaceFilter {
@@ -92,9 +97,14 @@ class ScanProcessor {
   /// Points of the last scan the cone kept and floor rejection dropped.
   [[nodiscard]] std::uint32_t floor_points() const { return floor_; }
   /// The highest floor point of the last scan (map z) that lies inside the view cone nearer than
-  /// d_view, or NaN when there is none: a floor that close is in the image, nearer than the face
+  /// d_view - kNearFloorMargin_m, or NaN when there is none: a floor that close is in the image,
+  /// nearer than the face
   /// (the mission keeps its view poses high enough above it, see Mission::set_view_floor).
   [[nodiscard]] float near_floor_top_z_m() const { return near_floor_top_z_m_; }
+  /// The same for floor points nearer than d_view itself: from a view pose held above a floor, the
+  /// floor is still in the scan's wider cone just inside d_view, so the mission keeps its bound
+  /// while this sees the floor (Mission::set_view_floor).
+  [[nodiscard]] float view_floor_top_z_m() const { return view_floor_top_z_m_; }
   /// Points the filter kept whose map coordinates were not finite (dropped), since init.
   [[nodiscard]] std::uint32_t non_finite_points() const { return non_finite_; }
 
@@ -104,6 +114,7 @@ class ScanProcessor {
   std::uint32_t size_ = 0, rings_ = 0, columns_ = 0, surface_columns_ = 0;
   std::uint32_t finite_ = 0, kept_ = 0, refused_ = 0, non_finite_ = 0, floor_ = 0;
   float near_floor_top_z_m_ = 0.0F;
+  float view_floor_top_z_m_ = 0.0F;
 };
 
 /// A point set indexed in the sensor frame, asked in map: queries are moved with T_sensor_map and
