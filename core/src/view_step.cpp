@@ -40,6 +40,9 @@ Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& nu_x, const Eigen::Vector
   return Eigen::Vector3d::UnitY();
 }
 
+// Shortest chord, as a fraction of the span, whose direction span_normal trusts.
+constexpr double kMinChordOfSpan = 0.25;
+
 // The horizontal direction the camera should face from x: toward the face, square to the chord
 // between the surface points nearest to x -+ span/2 along the face (left of the view); the
 // direction to the nearest point `to_nearest` itself when the span is 0, a probe finds nothing,
@@ -61,7 +64,11 @@ Eigen::Vector2d span_normal(const NearestSource& surface, const Eigen::Vector3d&
   // The chord runs right to left; the face lies to its right-hand side, away from the vehicle.
   const Eigen::Vector2d normal(chord.y(), -chord.x());
   const double len = normal.norm();
-  if (!(len > kDegenerateCross * span_m) || !(normal.dot(direct) > 0.0)) {
+  // Both probes must find points a fair part of the span apart: at an external corner both find
+  // the corner's edge, and the chord between two LiDAR points a few centimetres apart there points
+  // anywhere - it turned the camera 118 deg past the corner, toward the face behind it at 57 m,
+  // and the next step was vetoed for its length.
+  if (!(len >= kMinChordOfSpan * span_m) || !(normal.dot(direct) > 0.0)) {
     return direct;
   }
   return normal / len;

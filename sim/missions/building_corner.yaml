@@ -12,10 +12,6 @@ lidar: {model: vlp16, mount_rpy_deg: [0, 10, 0]}
 vehicle:
   start: [-22, 60, 10, 0]
   gust_std_mps: 0.3
-# Going round the corner the default 20 m face span averages the two faces, and the images at the
-# corner overlap less: forward-overlap p5 0.556 on one seed of five (`saflip sim batch`, defaults).
-# Until the default works at corners (issue 14), this mission sets 10 m.
-planner: {face_span_m: 10}
 geofence: {polygon: [[-70, -70], [100, -70], [100, 100], [-70, 100]], z_min_m: 2, z_max_m: 45}
 # Progress toward a landmark counts only in the face's tangent plane, so a landmark around the
 # corner would already count as reached at the corner: the route marks the corner itself.

@@ -185,6 +185,54 @@ TEST(FaceSpan, GivenACorrugatedWall_WhenStepping_ThenYawFollowsTheFaceNotTheBump
   EXPECT_LT(worst_span, 1.0 * kDeg);     // 0.1 deg
 }
 
+// An external corner at the origin, faces x = 0 (y >= 0) and y = 0 (x >= 0), whose points are as
+// a LiDAR off the corner's diagonal sees them: range noise along its rays, +-0.1 m
+// (deterministic), here along the diagonal itself.
+test::Scene noisy_corner() {
+  test::Scene s;
+  s.rings = 21;
+  std::uint32_t k = 0;
+  const auto add = [&s, &k](float x, float y, float z) {
+    const float n = 0.1F * static_cast<float>(std::sin(12.9898 * ++k)) * std::numbers::sqrt2_v<float> / 2.0F;
+    s.points.emplace_back(x + n, y + n, z);
+  };
+  for (float t = 40.0F; t >= 0.0F; t -= 0.25F) {  // x = 0 face, from y = 40 to the edge
+    for (std::uint32_t r = 0; r < s.rings; ++r) {
+      add(0.0F, t, -10.0F + static_cast<float>(r));
+    }
+    ++s.columns;
+  }
+  for (float t = 0.25F; t <= 40.0F; t += 0.25F) {  // y = 0 face, from the edge to x = 40
+    for (std::uint32_t r = 0; r < s.rings; ++r) {
+      add(t, 0.0F, -10.0F + static_cast<float>(r));
+    }
+    ++s.columns;
+  }
+  return s;
+}
+
+TEST(FaceSpan, GivenAnExternalCorner_WhenSteppingRoundIt_ThenTheCameraFacesTheEdgeNotAChordOfItsNoise) {
+  // Rounding the corner 20 m off its edge, the camera faces between the two faces' normals (0 and
+  // 90 deg). Near the diagonal both span probes find the edge, and the chord between two edge
+  // points centimetres apart points anywhere (in the simulated building corner it turned the
+  // camera to 114 deg, toward the face behind the corner at 57 m, and the next step was vetoed
+  // for its length): there the camera faces the nearest point itself.
+  const test::IndexedScene corner(noisy_corner());
+  ViewParams p;  // the default span, d_view
+  for (double a = 185.0; a <= 265.0; a += 0.5) {
+    const Vector3d x(20.0 * std::cos(a * kDeg), 20.0 * std::sin(a * kDeg), 0.3 * std::sin(7.0 * a));
+    const ViewPose start{x, (a - 180.0) * kDeg};
+    const ViewStep s = core::view_step(corner.source(), start, nullptr, SignRule::fixed_signs(0, 0), p);
+    ASSERT_EQ(s.status, core::StepStatus::kOk) << a;
+    EXPECT_GE(s.ref.yaw_rad, -5.0 * kDeg) << a;
+    EXPECT_LE(s.ref.yaw_rad, 95.0 * kDeg) << a;
+    if (a >= 215.0 && a <= 235.0) {
+      const Vector3d to_edge = s.p_nn_ref_map_m - s.ref.p_map_m;
+      EXPECT_NEAR(s.ref.yaw_rad, std::atan2(to_edge.y(), to_edge.x()), 1e-6) << a;
+    }
+  }
+}
+
 TEST(FaceSpan, GivenACorrugatedWall_WhenMeasuringTheLandmarkOffset_ThenTheBumpDoesNotMoveIt) {
   // W lies 18 m in front of the face, 10 m along it: the nearest point's tilt moves nu_y.(W - x)
   // by 18 sin(17 deg) = 5 m; the face over the span does not.

@@ -11,12 +11,8 @@ lidar: {model: vlp16, mount_rpy_deg: [0, 10, 0]}
 vehicle:
   start: [-22, 30, 10, 0]
   gust_std_mps: 0.3
-filter: {margin_deg: 0}
-# With the default 20 m face span the face direction blends both faces a corner apart, and on this
-# short flight (few images, so p5 is the corner's) the images across the corner overlap by 0.61
-# (forward p5, `saflip sim run` on this file; 0.75 with 10 m). The 60 m parent mission meets the
-# bar with the defaults (0.73); making the default work on this one is still issue 14.
-planner: {face_span_m: 10}
+# saflip's defaults: `saflip sim run` on this file gives forward overlap median 0.82, p5 0.74 (the
+# corner's images; 0.61 before the face span stopped trusting chords between edge points).
 geofence: {polygon: [[-70, -70], [100, -70], [100, 100], [-70, 100]], z_min_m: 2, z_max_m: 45}
 waypoints:
   - [0, 30, 10]
