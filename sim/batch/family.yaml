@@ -1,9 +1,14 @@
 # The scenario family of issue 14 (`saflip sim batch sim/batch/family.yaml`): site models none
 # of the shipped missions was tuned on, flown with saflip's defaults (no planner or filter keys).
-# Pit walls: landmark rows on the first and second bench faces (row 1 at max(6, min(h/2, 7)) m - never
-# lower than 6 m over the floor, clearance_min is 5 m - row 2 at
-# 2h - 7 m, so the images reach the toe and the second crest), drawn on the unreceded model; the
+# Pit walls: landmark rows on the first and second bench faces, drawn on the unreceded model; the
 # start is 17 m in front of the first landmark. Curvature > 0 is concave in plan, < 0 convex.
+# - Row 1 at max(6, min(h/2, 7)) m: never lower than 6 m over the floor (clearance_min is 5 m).
+# - Row 2 at max(2h - 7, h + 10) m, at least 1 m below the second crest: 2h - 7 so that its images
+#   reach the second crest, and at least 10 m over the first crest (as the demo's row is) so that
+#   the first crest lies below its images and the second face is what they hold d_view to. Rows at
+#   2h - 7 alone (9, 13, 17 and 23 m for h = 8, 10, 12, 15) sat 1-8 m over the first crest: the
+#   vehicle held d_view to that crest, the second face's top was more than 1.5 d_view away, and
+#   no planner holding d_view could cover it (coverage 0.68-0.84, every seed).
 version: 1
 name: family
 seeds: 10
@@ -18,7 +23,7 @@ scenarios:
         recession: {max_m: 8}
       vehicle: {start: [-36, -14, 6.0, 90]}
       geofence: {polygon: [[-90, -70], [90, -70], [90, 55], [-90, 55]], z_min_m: 2, z_max_m: 41}
-      waypoints: [[-36, 4.2, 6.0], [36, 4.2, 6.0], [36, 10.3, 9.0], [-36, 10.3, 9.0]]
+      waypoints: [[-36, 4.2, 6.0], [36, 4.2, 6.0], [36, 14.5, 15.0], [-36, 14.5, 15.0]]
       roi: {polygon: [[-36, -10], [36, -10], [36, 25], [-36, 25]], z_min_m: 1, z_max_m: 16, kinds: [face]}
   - name: pit_h20_a80_b12_concave
     description: "20 m benches, 80 deg faces, 12 m berms, concave (0.003 /m), 0.3 m rough, receded 8 m"
@@ -42,7 +47,7 @@ scenarios:
         recession: {max_m: 6}
       vehicle: {start: [-36, -14, 7.0, 90]}
       geofence: {polygon: [[-90, -70], [90, -70], [90, 65], [-90, 65]], z_min_m: 2, z_max_m: 55}
-      waypoints: [[-36, 4.0, 7.0], [36, 4.0, 7.0], [36, 21.3, 23.0], [-36, 21.3, 23.0]]
+      waypoints: [[-36, 4.0, 7.0], [36, 4.0, 7.0], [36, 22.4, 25.0], [-36, 22.4, 25.0]]
       roi: {polygon: [[-36, -10], [36, -10], [36, 35], [-36, 35]], z_min_m: 1, z_max_m: 30, kinds: [face]}
   - name: pit_h12_a70_recession10
     description: "12 m benches, 70 deg, 8 m berms, concave, 0.3 m rough, receded 10 m"
@@ -54,7 +59,7 @@ scenarios:
         recession: {max_m: 10}
       vehicle: {start: [-36, -14, 6.0, 90]}
       geofence: {polygon: [[-90, -70], [90, -70], [90, 57], [-90, 57]], z_min_m: 2, z_max_m: 49}
-      waypoints: [[-36, 2.2, 6.0], [36, 2.2, 6.0], [36, 14.2, 17.0], [-36, 14.2, 17.0]]
+      waypoints: [[-36, 2.2, 6.0], [36, 2.2, 6.0], [36, 16.0, 22.0], [-36, 16.0, 22.0]]
       roi: {polygon: [[-36, -10], [36, -10], [36, 27], [-36, 27]], z_min_m: 1, z_max_m: 24, kinds: [face]}
   - name: pit_h10_a65_row6m
     description: "10 m benches, 65 deg, 6 m berms, first row flown 6 m above the floor, 0.2 m rough, receded 4 m"
@@ -66,7 +71,7 @@ scenarios:
         recession: {max_m: 4}
       vehicle: {start: [-36, -14, 6.0, 90]}
       geofence: {polygon: [[-90, -70], [90, -70], [90, 55], [-90, 55]], z_min_m: 2, z_max_m: 45}
-      waypoints: [[-36, 2.8, 6.0], [36, 2.8, 6.0], [36, 12.1, 13.0], [-36, 12.1, 13.0]]
+      waypoints: [[-36, 2.8, 6.0], [36, 2.8, 6.0], [36, 14.9, 19.0], [-36, 14.9, 19.0]]
       roi: {polygon: [[-36, -10], [36, -10], [36, 25], [-36, 25]], z_min_m: 1, z_max_m: 20, kinds: [face]}
   - name: demo_pit
     description: "the shipped demo: three 12 m benches, 70 deg, 8 m berms, concave, 0.3 m rough, receded 8 m"
