@@ -40,6 +40,9 @@ Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& nu_x, const Eigen::Vector
   return Eigen::Vector3d::UnitY();
 }
 
+// sin(50 deg): the flattest face whose level distance sets the horizontal step (view_step).
+constexpr double kMinLevelOfNuX = 0.766;
+
 // Shortest chord, as a fraction of the span, whose direction span_normal trusts.
 constexpr double kMinChordOfSpan = 0.25;
 
@@ -247,7 +250,16 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     step.frame.has_face_left = true;
   }
   const SurfaceFrame& f = step.frame;
-  step.d_hov_m = horizontal_step_m(params, f.d_m);
+  // The camera looks level, so on a face leaning back its image centre meets the face at the
+  // level distance d / |nu_x,xy|, not at d, and the image is that much wider: a 55 deg face at
+  // d = 20 m is 24.4 m away level, and steps of d_hov at d overlapped 0.86 for gamma_H 0.8. The
+  // mean over the image's rows of the width kept is exactly that of the centre row (the rows are
+  // even in tan(elevation)). Bounded at a 50 deg face: a nearest point steeply below (a crest or
+  // a floor's edge) says nothing about where the image centre lands.
+  const double level_m = paper || !params.hov_at_level_distance
+                             ? f.d_m
+                             : f.d_m / std::max(std::hypot(f.nu_x.x(), f.nu_x.y()), kMinLevelOfNuX);
+  step.d_hov_m = horizontal_step_m(params, level_m);
   step.d_vov_m = vertical_step_m(params, f.d_m);
   step.d_insp_m = f.d_m - params.d_view_m;
   step.decision = decide_signs(rule, start.p_map_m, f, step.d_hov_m, step.d_vov_m);

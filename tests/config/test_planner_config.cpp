@@ -40,6 +40,7 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
   // view pose at d_view from its own nearest point, floors below the vehicle rejected.
   EXPECT_DOUBLE_EQ(p.view.face_span_m, 20.0);
   EXPECT_TRUE(p.view.distance_at_ref);
+  EXPECT_TRUE(p.view.hov_at_level_distance);
   EXPECT_EQ(p.view.rule, core::StepRule::kSaflip);
   EXPECT_NEAR(p.filter.floor_slope_max_rad, 30 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.filter.floor_min_below_m, 1.0);
@@ -51,7 +52,7 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
 TEST(PlannerConfig, GivenEveryKey_WhenLoading_ThenEachValueArrivesInCoreUnits) {
   const std::string text = R"(version: 1
 planner: {d_view_m: 15, hfov_deg: 60, vfov_deg: 40, gamma_h: 0.7, gamma_v: 0.6, horizon: 20, camera_yaw_deg: -90,
-          face_span_m: 12, distance_at_ref: false, rule: paper}
+          face_span_m: 12, distance_at_ref: false, hov_at_level_distance: false, rule: paper}
 filter: {mode: none, margin_deg: 2, range_min_m: 1, range_max_m: 80, ground_band_m: 8, floor_slope_deg: 25,
          floor_min_below_m: 2, deskew: false}
 mission: {locality_radius_m: 1.5, return_tolerance_m: 0.25, on_no_surface: return}
@@ -69,6 +70,7 @@ geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
   EXPECT_NEAR(p.view.camera_yaw_rad, -90 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.view.face_span_m, 12.0);
   EXPECT_FALSE(p.view.distance_at_ref);
+  EXPECT_FALSE(p.view.hov_at_level_distance);
   EXPECT_EQ(p.view.rule, core::StepRule::kPaper);
   EXPECT_NEAR(p.filter.floor_slope_max_rad, 25 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.filter.floor_min_below_m, 2.0);

@@ -24,6 +24,7 @@ core::ViewParams equations() {
   core::ViewParams p{};
   p.face_span_m = 0.0;
   p.distance_at_ref = false;
+  p.hov_at_level_distance = false;
   return p;
 }
 

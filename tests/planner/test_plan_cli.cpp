@@ -61,11 +61,13 @@ class PlanCli : public ::testing::Test {
     test::write_bytes(f, bytes);
     return f;
   }
-  // The exact-figure tests check DESIGN 4.1's equations, so they turn saflip's two refinements off
-  // (face span, distance at the reference: on by default, they move x_ref by millimetres here).
+  // The exact-figure tests check DESIGN 4.1's equations, so they turn saflip's refinements off
+  // (face span, distance at the reference, d_hov at the level distance: on by default, they move
+  // x_ref by millimetres here).
   std::string paper_params(const std::string& extra_planner_keys = "") {
     const std::string f = dir.file("paper_step.yaml");
-    std::ofstream(f) << "version: 1\nplanner: {face_span_m: 0, distance_at_ref: false" << extra_planner_keys << "}\n";
+    std::ofstream(f) << "version: 1\nplanner: {face_span_m: 0, distance_at_ref: false, hov_at_level_distance: false"
+                     << extra_planner_keys << "}\n";
     return " --params " + quote(f);
   }
 };

@@ -24,6 +24,7 @@ core::ViewParams equations() {
   core::ViewParams p{};
   p.face_span_m = 0.0;
   p.distance_at_ref = false;
+  p.hov_at_level_distance = false;
   return p;
 }
 
@@ -66,6 +67,34 @@ TEST(ViewStep, GivenPlaneWall25mAhead_WhenStepping_ThenEveryTermMatchesTheHandCo
   // Yaw at x_ref: the nearest point to x_ref is straight ahead on the wall, so yaw ~ 0.
   EXPECT_NEAR(s.ref.yaw_rad, 0.0, 2e-3);
   EXPECT_FALSE(s.yaw_kept);
+}
+
+TEST(ViewStep, GivenAFaceLeaningBack60Deg_WhenStepping_ThenTheHorizontalStepIsTakenAtTheLevelDistance) {
+  // x = 20 + z cot(60 deg): from the origin the nearest point lies d = 20 sin(60 deg) = 17.3 m away
+  // along nu_x = (sin 60, 0, -cos 60), and the level camera meets the face at x = 20: its image
+  // is as wide as at 20 m, so d_hov is taken there.
+  test::Scene face;
+  const double cot = 1.0 / std::tan(60.0 * kDeg);
+  for (double y = -20.0; y <= 20.0 + 1e-9; y += 0.25) {
+    std::uint32_t rings = 0;
+    for (double z = -15.0; z <= 15.0 + 1e-9; z += 0.25) {
+      face.points.emplace_back(static_cast<float>(20.0 + z * cot), static_cast<float>(y), static_cast<float>(z));
+      ++rings;
+    }
+    face.rings = rings;
+    ++face.columns;
+  }
+  const test::IndexedScene leaning(std::move(face));
+  ViewParams p = equations();
+  p.hov_at_level_distance = true;
+  const ViewPose start{Vector3d::Zero(), 0.0};
+  const ViewStep s = core::view_step(leaning.source(), start, nullptr, SignRule::fixed_signs(1, 0), p);
+  ASSERT_EQ(s.status, StepStatus::kOk);
+  EXPECT_NEAR(s.frame.d_m, 20.0 * std::sin(60.0 * kDeg), 0.01);
+  EXPECT_NEAR(s.d_hov_m, expected_d_hov(20.0), 0.05);  // 0.75 m more than at d
+  p.hov_at_level_distance = false;                     // DESIGN 4.1 as written: at d
+  const ViewStep at_d = core::view_step(leaning.source(), start, nullptr, SignRule::fixed_signs(1, 0), p);
+  EXPECT_NEAR(at_d.d_hov_m, expected_d_hov(at_d.frame.d_m), 1e-9);
 }
 
 TEST(ViewStep, GivenEverySignPair_WhenStepping_ThenReferenceIsTheDesignSum) {

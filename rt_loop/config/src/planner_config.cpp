@@ -24,7 +24,7 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
   }
   if (!r.map_keys(n, "planner",
                   {"d_view_m", "hfov_deg", "vfov_deg", "gamma_h", "gamma_v", "horizon", "camera_yaw_deg", "face_span_m",
-                   "distance_at_ref", "rule"})) {
+                   "distance_at_ref", "hov_at_level_distance", "rule"})) {
     return false;
   }
   double hfov_deg = core::rad_to_deg(v.hfov_rad);
@@ -41,6 +41,7 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
                   r.number(n, "camera_yaw_deg", "planner", Range{-180.0, 180.0}, cam_deg) &&
                   r.number(n, "face_span_m", "planner", Range{0.0, 1e3}, v.face_span_m) &&
                   r.boolean(n, "distance_at_ref", "planner", v.distance_at_ref) &&
+                  r.boolean(n, "hov_at_level_distance", "planner", v.hov_at_level_distance) &&
                   r.choice(n, "rule", "planner", {"saflip", "paper"}, rule);
   v.rule = rule == "paper" ? core::StepRule::kPaper : core::StepRule::kSaflip;
   if (!n["face_span_m"] && n["d_view_m"]) {

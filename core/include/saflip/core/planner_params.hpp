@@ -31,7 +31,7 @@ enum class StepRule : std::uint8_t {
   // landmark signs of DESIGN 4.4 as written (s_h = sign(nu_y.(W - x)) beyond half a horizontal
   // step, then s_v = sign(nu_z.(W - x)) beyond half a vertical step), none of saflip's
   // refinements: no face span, no distance at the reference, no crossing, corner, climb or
-  // hysteresis rule. face_span_m and distance_at_ref are ignored.
+  // hysteresis rule. face_span_m, distance_at_ref and hov_at_level_distance are ignored.
   kPaper,
 };
 
@@ -56,6 +56,11 @@ struct ViewParams {
   // over the step). Where the face steps - a vertical switch past a bench crest onto the face set
   // back behind the berm - the paper's reference missed d_view by 2 m; the next step corrected it.
   bool distance_at_ref = true;
+  // Take d_hov at the level distance d / |nu_x,xy| (bounded at a 50 deg face) instead of at d
+  // (false: DESIGN 4.1 step 3 as in the paper). The camera looks level, so on a face leaning back
+  // its image meets the face farther than d and is that much wider: on a 55 deg face steps of d_hov
+  // at d overlapped 0.86 for gamma_H 0.8.
+  bool hov_at_level_distance = true;
   StepRule rule = StepRule::kSaflip;
 };
 

@@ -13,6 +13,10 @@
 //   psi_ref = atan2(nu'_x.y, nu'_x.x) - psi_cam, nu'_x re-evaluated at x_ref (nearest point to
 //           x_ref); when nu'_x is (nearly) vertical its heading is undefined and the start yaw is kept.
 //
+// saflip's rule takes d_hov at the level distance d / max(|nu_x,xy|, sin 50 deg) instead of d
+// (ViewParams::hov_at_level_distance): the camera looks level, so on a face leaning back its
+// footprint is that much wider (the paper's rule keeps d).
+//
 // The signs s_h, s_v come from a SignRule: fixed (the paper: s_h = s_v = +1; tests), or steering
 // toward a landmark in the face's tangent plane (DESIGN 4.4).
 //
