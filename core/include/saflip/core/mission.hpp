@@ -35,13 +35,16 @@
 // (boustrophedon, DESIGN 4.4): when the leg to W_t is vertical (W_t above or below W_t-1, within a
 // horizontal step of it along the row - its depth does not count - and more than a vertical step
 // d_vov away) and the leg before it was a row
-// (W_t-2 to W_t-1 longer than a horizontal step, level), the rise is split into n equal steps of
-// at most d_vov (n odd, so the last sweep ends where W_t is) and the mission flies the n - 1 sweeps
-// in between over the row's extent, W_t-2 to W_t-1: climb one step, sweep to the other end, climb,
-// sweep back, ... then the last climb reaches W_t. These intermediate targets are not landmarks
-// (no landmark event); the sweep events mark each sweep. d_hov and d_vov are taken at d_view; the
-// leg's view steps use the vertical overlap of its climb (1 - climb / (2 tan(beta/2) d_view), at
-// least gamma_V), so each climb lands on its sweep's height.
+// (W_t-2 to W_t-1 longer than a horizontal step, level), the rise is split into n climbs of at
+// most the sweep spacing (n odd, so the last sweep ends where W_t is; sweep_spacing_m: the height
+// from which a level image keeps gamma_V of its surface hits in the one above, on the face the row
+// just flown saw - d_vov on a vertical face, less on one leaning back) and the mission flies the
+// n - 1 sweeps in between over the row's extent, W_t-2 to W_t-1: climb, sweep to the other end,
+// climb, sweep back, ... then the last climb reaches W_t. These intermediate targets are not
+// landmarks (no landmark event); the sweep events mark each sweep. A climb is a vertical leg from
+// its first step (the horizontal gate is a whole step, as in a vertical switch). The leg's view
+// steps use the vertical overlap of its climb (1 - climb / (2 tan(beta/2) d_view), at least
+// gamma_V), so each climb lands on its sweep's height.
 // planner.rule: paper does not sweep (it flies to W_t as the paper's rule does).
 //
 // Landmark progress is judged at the vehicle's position each cycle (the first step's frame); the
