@@ -13,6 +13,10 @@ bool finite_pose(const ViewPose& p) {
   return p.p_map_m.allFinite() && std::isfinite(p.yaw_rad);
 }
 
+// The distance ratio between consecutive crest-transition sweeps: the farther image keeps about
+// its square of itself in the nearer, 0.81 at 0.9.
+constexpr double kTransitionRatio = 0.9;
+
 // Height of a level image's footprint on a vertical face at d_view.
 double footprint_height_m(const ViewParams& v) {
   return 2.0 * std::tan(v.vfov_rad / 2.0) * v.d_view_m;
@@ -113,6 +117,11 @@ void Mission::reset() {
   transit_near_ = false;
   view_floor_z_m_ = -std::numeric_limits<double>::infinity();
   floor_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
+  transition_ = Transition{};
+  berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
+  last_transition_z_m_ = -std::numeric_limits<double>::infinity();
+  cut_applied_z_m_ = std::numeric_limits<double>::quiet_NaN();
+  force_sweep_event_ = false;
   sweep_base_z_m_ = 0.0;
   lean_sum_ = 0.0;
   lean_count_ = 0;
@@ -169,6 +178,9 @@ void Mission::set_view_floor(double near_floor_top_z_m, double view_floor_top_z_
   // The held floor is the same floor while the scan sees one within d_view no lower than this
   // under it (the pit floor's own roughness is 0.3 m).
   constexpr double kFloorHoldBand_m = 1.0;
+  if (!transition_.active && !std::isfinite(near_floor_top_z_m) && std::isfinite(view_floor_top_z_m)) {
+    berm_top_z_m_ = view_floor_top_z_m;  // a floor at about d_view: a berm behind a crest, maybe
+  }
   if (std::isfinite(near_floor_top_z_m)) {
     floor_top_z_m_ = near_floor_top_z_m;
   } else if (!(std::isfinite(view_floor_top_z_m) && view_floor_top_z_m >= floor_top_z_m_ - kFloorHoldBand_m)) {
@@ -283,8 +295,12 @@ void Mission::note_sweep(const Signs& s, std::int64_t t_ns) {
   }
   if (sweep_ == Sweep::kHorizontal && now == Sweep::kVertical) {
     emit(EventReason::kVerticalSwitch, t_ns);
-  } else if (sweep_ == Sweep::kVertical && now == Sweep::kHorizontal) {
+  } else if (now == Sweep::kHorizontal && (sweep_ == Sweep::kVertical || force_sweep_event_)) {
+    // A new sweep also when one begins at the height of the last (a crest transition's).
     emit(EventReason::kHorizontalSweep, t_ns);
+  }
+  if (now == Sweep::kHorizontal) {
+    force_sweep_event_ = false;
   }
   sweep_ = now;
 }
@@ -316,7 +332,7 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   // into the horizontal offset through the face's rough direction (2.9 m at a 70 deg face's
   // end): the half-step gate took that for a sweep, and the climb was flown as a horizontal step
   // that slid up, half a climb and one station out of line with the sweep below.
-  const bool climbing = rise_steps_ > 0 && sweep_target_ % 2 == 0;
+  const bool climbing = transition_.active ? transition_.phase == 0 : rise_steps_ > 0 && sweep_target_ % 2 == 0;
   rule.vertical_phase = sweep_ == Sweep::kVertical || climbing;
   rule.h_direction = directions_.h;
   rule.v_direction = directions_.v;
@@ -354,6 +370,7 @@ void Mission::plan_sweeps() {
   const double spacing_m = sweep_spacing_m();
   lean_sum_ = 0.0;
   lean_count_ = 0;
+  berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
   if (params_.view.rule == StepRule::kPaper || landmark_ < 2 || landmark_ >= route_.count) {
     return;
   }
@@ -455,10 +472,45 @@ void Mission::update_leg_view() {
 }
 
 const ViewParams& Mission::active_view() const {
+  if (transition_.active && transition_.phase > 0) {
+    return transition_view_;
+  }
   return rise_steps_ > 0 ? leg_view_ : params_.view;
 }
 
+double Mission::surface_cut_z_m() const {
+  return transition_.active && transition_.phase > 0 ? transition_.cut_z_m : std::numeric_limits<double>::quiet_NaN();
+}
+
+void Mission::maybe_start_transition(const MissionInput& in) {
+  if (transition_.active || params_.view.rule == StepRule::kPaper || rise_steps_ == 0 || sweep_target_ % 2 != 0 ||
+      !std::isfinite(berm_top_z_m_)) {
+    return;
+  }
+  const double z = in.vehicle.p_map_m.z();
+  const double z_t = berm_top_z_m_ + params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0);
+  const Eigen::Vector3d climb = target();
+  const bool berm_between_rows = berm_top_z_m_ > floor_z_m_ + 1.0 && berm_top_z_m_ < z - 1.0;
+  if (!berm_between_rows || !(z < z_t - 0.5) || !(climb.z() > z_t - 0.5) || !(z_t > last_transition_z_m_ + 2.0)) {
+    return;
+  }
+  const Eigen::Vector2d far = route_.waypoints_map_m[landmark_ - 2].head<2>();
+  const Eigen::Vector2d near = route_.waypoints_map_m[landmark_ - 1].head<2>();
+  transition_ = Transition{};
+  transition_.active = true;
+  transition_.z_m = z_t;
+  transition_.cut_z_m = berm_top_z_m_ + 1.0;
+  transition_.start_xy = climb.head<2>();
+  transition_.other_xy = (transition_.start_xy - near).norm() <= (transition_.start_xy - far).norm() ? far : near;
+  new_target();
+}
+
 Eigen::Vector3d Mission::target() const {
+  if (transition_.active) {
+    const bool other = transition_.phase % 2 == 1;
+    const Eigen::Vector2d& xy = other ? transition_.other_xy : transition_.start_xy;
+    return Eigen::Vector3d(xy.x(), xy.y(), transition_.z_m);
+  }
   if (sweep_target_ >= sweep_targets_) {
     return route_.waypoints_map_m[landmark_];
   }
@@ -525,6 +577,31 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
   // their intermediate sweep targets + 1 passes.
   const std::uint32_t passes = route_.count * (2 * kMaxRiseSteps + 1) + 1;
   for (std::uint32_t pass = 0; pass < passes; ++pass) {
+    maybe_start_transition(in);
+    if (transition_.active && transition_.phase > 0) {
+      if (!std::isfinite(transition_.d0_m) && !std::isfinite(cut_applied_z_m_)) {
+        hold_here(in.vehicle);  // one cycle: the scan that cuts the crest is the next one
+        horizon_.size = 0;
+        return Attempt{true, EventReason::kNoSurface};
+      }
+      if (!std::isfinite(transition_.d0_m)) {
+        const ViewStep probe = view_step(surface, in.vehicle, nullptr, rule_toward(target()), params_.view);
+        if (probe.status != StepStatus::kOk || !(probe.frame.d_m > params_.view.d_view_m / kTransitionRatio)) {
+          transition_.active = false;  // the upper face is near enough for the sweep above to join
+          last_transition_z_m_ = transition_.z_m;
+          new_target();
+          continue;
+        }
+        transition_.d0_m = probe.frame.d_m;
+        const double steps = std::ceil(std::log(params_.view.d_view_m / transition_.d0_m) / std::log(kTransitionRatio));
+        const double sweeps = std::max(2.0, 2.0 * std::ceil((steps - 1.0) / 2.0));
+        transition_.sweeps = static_cast<std::uint32_t>(std::min(sweeps, 8.0));
+        transition_.ratio = std::pow(params_.view.d_view_m / transition_.d0_m, 1.0 / (transition_.sweeps + 1.0));
+      }
+      transition_view_ = params_.view;
+      transition_view_.d_view_m =
+          transition_.d0_m * std::pow(transition_.ratio, static_cast<double>(transition_.phase));
+    }
     rule = rule_toward(target());
     rule.max_landmark_depth_m = rule.paper ? 0.0 : params_.view.d_view_m;
     first = view_step(surface, in.vehicle, nullptr, rule, active_view());
@@ -537,6 +614,16 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
       break;
     }
     new_target();
+    if (transition_.active) {
+      ++transition_.phase;
+      force_sweep_event_ = true;  // each transition sweep is a sweep of its own, at the same height
+      if (transition_.phase > transition_.sweeps && transition_.phase > 1) {
+        transition_.active = false;
+        last_transition_z_m_ = transition_.z_m;
+        force_sweep_event_ = true;
+      }
+      continue;
+    }
     if (sweep_target_ < sweep_targets_) {
       ++sweep_target_;
       update_leg_view();

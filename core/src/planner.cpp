@@ -1,5 +1,9 @@
 #include "saflip/core/planner.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace saflip::core {
 
 bool Planner::init(const PlannerParams& params, const MissionRoute& route, std::uint32_t max_points,
@@ -11,8 +15,16 @@ bool Planner::init(const PlannerParams& params, const MissionRoute& route, std::
 }
 
 const MissionOutput& Planner::cycle(const ScanView& scan, const MissionInput& in) {
-  bool ok = scan_.process(scan.points_sensor, scan.rings, scan.columns, scan.T_map_sensor, in.vehicle, params_.view,
-                          params_.filter);
+  // A bench-crest transition cuts the first crest from the surface of interest (Mission).
+  FilterParams filter = params_.filter;
+  const double cut_z_m = mission_.surface_cut_z_m();
+  const bool cut = std::isfinite(cut_z_m) && filter.mode == FilterMode::kCone && in.vehicle.p_map_m.allFinite();
+  if (cut) {
+    filter.ground_band_m = std::max(0.1, in.vehicle.p_map_m.z() - cut_z_m);
+  }
+  bool ok =
+      scan_.process(scan.points_sensor, scan.rings, scan.columns, scan.T_map_sensor, in.vehicle, params_.view, filter);
+  mission_.set_surface_cut_applied(cut ? cut_z_m : std::numeric_limits<double>::quiet_NaN());
   // A refused scan leaves both sets empty, and an index refusing a layout is empty too.
   ok = surface_index_.rebuild(scan_.surface_map(), scan_.rings(), scan_.surface_columns()) && ok;
   // Every point, in the sensor frame (a refused scan leaves this index empty too).

@@ -330,7 +330,8 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   // counting it (the pit's berm at z = 12 m) lifted every sweep above the crest to 20 m.
   const double near_floor_m = std::max(0.0, view.d_view_m - kNearFloorMargin_m);
   const auto near_floor_r2 = static_cast<float>(near_floor_m * near_floor_m);
-  const auto view_floor_r2 = static_cast<float>(view.d_view_m * view.d_view_m);
+  const double view_floor_m = view.d_view_m + kNearFloorMargin_m;
+  const auto view_floor_r2 = static_cast<float>(view_floor_m * view_floor_m);
   float near_floor_top_z = -std::numeric_limits<float>::infinity();
   float view_floor_top_z = -std::numeric_limits<float>::infinity();
 

@@ -280,6 +280,47 @@ TEST(Mission, GivenAFloorSeenNearOnlyFromBelowTheBound_WhenFlown_ThenTheBoundHol
   EXPECT_GT(inspect, 5);
 }
 
+// A bench: face x = 20 up to its crest at z = 12, an 8 m berm, the upper face x = 28 up to 30 m;
+// rows on both faces. Below z_t = 12 + d_view sin(beta/2) = 19.65 m the sweeps hold d_view to the
+// crest (x = 1.5 m at z_t), above it to the upper face (x = 8 m): the transition sweeps at z_t
+// step from one to the other, each holding the upper face at least 0.9 as far as the last.
+TEST(Mission, GivenRowsOnTwoBenchFaces_WhenSweepingOverTheCrest_ThenTransitionSweepsAtZtStepInTowardTheUpperFace) {
+  const test::Scene bench = test::join(test::join(test::plane_x(20.0F, -30.0F, 70.0F, -10.0F, 12.0F, 0.5F),
+                                                  test::plane_z(12.0F, 20.5F, 27.5F, -30.0F, 70.0F, 0.5F)),
+                                       test::plane_x(28.0F, -30.0F, 70.0F, 12.0F, 30.0F, 0.5F));
+  const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6), Vector3d(28, 40, 22), Vector3d(28, 0, 22)});
+  const test::Flight f = fly_defaults(bench, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 900);
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  const double z_t = 12.0 + 20.0 * std::sin(45.0 * kDeg / 2.0);
+  std::vector<double> x_at_zt;  // the x of each sweep flown at z_t, in order
+  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
+    const ViewPose& a = f.path[k];
+    const ViewPose& b = f.path[k + 1];
+    if (f.outputs[k].state != MissionState::kInspect || std::abs(b.p_map_m.y() - a.p_map_m.y()) < 1.0 ||
+        std::abs(b.p_map_m.z() - z_t) > 0.3) {
+      continue;
+    }
+    if (x_at_zt.empty() || std::abs(b.p_map_m.x() - x_at_zt.back()) > 1.0) {
+      x_at_zt.push_back(b.p_map_m.x());
+    }
+  }
+  // From the crest-held standoff (the upper face 26.5 m away) to d_view in distance ratios of at
+  // least 0.9: two transition sweeps (24.3 and 22.0 m) between them.
+  ASSERT_GE(x_at_zt.size(), 2U);
+  const double crest_held_x = 20.0 - std::sqrt(20.0 * 20.0 - (z_t - 12.0) * (z_t - 12.0));
+  std::vector<double> to_face_m{28.0 - crest_held_x};
+  for (const double x : x_at_zt) {
+    to_face_m.push_back(28.0 - x);
+  }
+  to_face_m.push_back(20.0);
+  for (std::size_t k = 1; k < to_face_m.size(); ++k) {
+    EXPECT_LT(to_face_m[k], to_face_m[k - 1]) << k;  // in toward the upper face
+    EXPECT_GE(to_face_m[k] / to_face_m[k - 1], 0.88) << k;
+  }
+  // Each transition sweep is a sweep of its own (a sweep event), so overlap pairs them.
+  EXPECT_GE(test::count_events(f, EventReason::kHorizontalSweep, MissionState::kInspect), 7);
+}
+
 TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {
   // Landmarks drawn on x = 20 (old model); the face is now at x = 30.
   const test::Scene wall = test::plane_x(30.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);

@@ -88,9 +88,11 @@ TEST(SimScenarios, GivenExternalBuildingCorner_WhenFlown_ThenInspectionBarMet) {
 
 // The receded, curved, rough pit wall with saflip's defaults: the whole bar, and between the two
 // rows (14 m apart, on two bench faces) the sweeps one sweep spacing apart - on the 70 deg faces
-// 2.33 m (Mission::sweep_spacing_m), so 7 climbs and 6 intermediate sweeps. A switch that bobbed
-// up and down at a row end (the frame jumps at the bench crests) or a sweep that stepped back and
-// forth over a landmark would show as more.
+// 2.33 m (Mission::sweep_spacing_m), so 7 climbs and 6 intermediate sweeps - and over the crest
+// two to four transition sweeps at one height (each a sweep event of its own), which join the
+// sweeps below and above it: side overlap p5 0.72 (0.56 without them). A switch that bobbed up and
+// down at a row end (the frame jumps at the bench crests) or a sweep that stepped back and forth
+// over a landmark would show as more.
 TEST(SimScenarios, GivenRecededPitWallDemo_WhenFlown_ThenInspectionBarMetWithSweepsOneVerticalStepApart) {
   const auto m = load("demo_pit.yaml");
   const auto r = fly(m);
@@ -102,9 +104,10 @@ TEST(SimScenarios, GivenRecededPitWallDemo_WhenFlown_ThenInspectionBarMetWithSwe
     horizontal += e.reason == EventReason::kHorizontalSweep && e.state == MissionState::kInspect ? 1 : 0;
   }
   EXPECT_GE(vertical, 6);
-  EXPECT_LE(vertical, 8);
-  EXPECT_GE(horizontal, 6);
-  EXPECT_LE(horizontal, 8);
+  EXPECT_LE(vertical, 9);
+  EXPECT_GE(horizontal, 9);
+  EXPECT_LE(horizontal, 12);
+  EXPECT_GE(r.metrics.side_overlap.p5, 0.65);
   // Adjacent sweeps overlap (0.20 with one switch between the rows).
   EXPECT_GE(r.metrics.side_overlap.median, 0.7);
 }

@@ -45,6 +45,15 @@
 // its first step (the horizontal gate is a whole step, as in a vertical switch). The leg's view
 // steps use the vertical overlap of its climb (1 - climb / (2 tan(beta/2) d_view), at least
 // gamma_V), so each climb lands on its sweep's height.
+// Crossing a bench crest: below it the sweeps hold d_view to the crest, above it to the face behind
+// the berm, 8 m farther in - and an image 27 m from that face keeps about 0.55 of itself in one
+// 20 m from it, however close the sweeps are in height. Only at z_t = berm + d_view sin(beta/2)
+// does every position in between see the berm at the bottom of its image at d_view. So when a
+// climb between sweeps would pass z_t of a berm seen (a floor within d_view + 1 m, above the
+// route's lowest landmark), the mission climbs to z_t, then flies an even number of transition
+// sweeps there with the crest and its face cut from the surface of interest, each holding a
+// distance to the upper face a constant ratio (at least 0.9) nearer than the last, from where the
+// climb stood down to d_view; then the climb goes on.
 // planner.rule: paper does not sweep (it flies to W_t as the paper's rule does).
 //
 // Landmark progress is judged at the vehicle's position each cycle (the first step's frame); the
@@ -133,16 +142,24 @@ class Mission {
 
   /// The floor under the view (ScanProcessor): `near_floor_top_z_m`, the highest floor point the
   /// last scan saw nearer than d_view - kNearFloorMargin_m, and `view_floor_top_z_m`, the highest
-  /// nearer than d_view; NaN for none. A near floor sets the bound: no view pose of saflip's rule
+  /// nearer than d_view + kNearFloorMargin_m; NaN for none. A near floor sets the bound: no view pose of saflip's rule
   /// goes lower than d_view sin(beta/2) above it, plus the capture tolerance (0.5 m) - lower, the
   /// floor fills the bottom of the image nearer than the face (a row drawn 6 m over a pit floor
   /// put the floor at 15.7 m in every image) and the image misses d_view however the vehicle
-  /// stands. The bound stays while the floor is still seen within d_view no more than
+  /// stands. The bound stays while the floor is still seen within d_view + 1 m no more than
   /// kFloorHoldBand_m below it: from the bound's own height the floor is no longer near, and
   /// without the hold the vehicle sank back and climbed again every few seconds. A berm behind a
-  /// bench crest held at d_view lies no nearer than the crest, so it never sets the bound. A
+  /// bench crest held at d_view lies no nearer than the crest, so it never sets the bound; seen
+  /// within d_view + 1 m above the lowest row, it is the berm a crest transition starts from. A
   /// landmark below the bound counts as reached at it. O(1), no allocation.
   void set_view_floor(double near_floor_top_z_m, double view_floor_top_z_m);
+
+  /// During a bench-crest transition (below), the height under which the surface of interest is
+  /// cut for the next scan: everything lower than it is not surface (the first crest and its
+  /// face), NaN otherwise. The planner applies it as a ground band and reports it back with
+  /// set_surface_cut_applied before update(). O(1).
+  [[nodiscard]] double surface_cut_z_m() const;
+  void set_surface_cut_applied(double cut_z_m) { cut_applied_z_m_ = cut_z_m; }
 
   /// One planning cycle. `surface`: the surface of interest; `all_points`: every point of the
   /// same scan (safety's clearance set). No allocation; O(N) queries.
@@ -192,6 +209,7 @@ class Mission {
   [[nodiscard]] double sweep_spacing_m() const;
   [[nodiscard]] const ViewParams& active_view() const;
   [[nodiscard]] bool plan_far_transit(const MissionInput& in, const NearestSource& surface);
+  void maybe_start_transition(const MissionInput& in);
   [[nodiscard]] Eigen::Vector3d target() const;
   void emit(EventReason reason, std::int64_t t_ns);
 
@@ -207,6 +225,24 @@ class Mission {
   double floor_z_m_ = 0.0;  // the route's lowest landmark height: no view step goes below it
   double view_floor_z_m_ = -std::numeric_limits<double>::infinity();  // set_view_floor's bound
   double floor_top_z_m_ = std::numeric_limits<double>::quiet_NaN();   // the floor it holds above
+  // The bench-crest transition (class comment).
+  struct Transition {
+    bool active = false;
+    std::uint32_t phase = 0;  // 0: climb to z; 1..sweeps: sweep to alternating ends at z
+    std::uint32_t sweeps = 0;
+    double z_m = 0.0;
+    double cut_z_m = 0.0;
+    double d0_m = std::numeric_limits<double>::quiet_NaN();  // the upper face's distance at phase 1
+    double ratio = 1.0;
+    Eigen::Vector2d start_xy = Eigen::Vector2d::Zero();
+    Eigen::Vector2d other_xy = Eigen::Vector2d::Zero();
+  };
+  Transition transition_{};
+  double berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();  // a floor seen within d_view + 1 m
+  double last_transition_z_m_ = -std::numeric_limits<double>::infinity();
+  double cut_applied_z_m_ = std::numeric_limits<double>::quiet_NaN();
+  bool force_sweep_event_ = false;  // the next horizontal step starts a new sweep (same height)
+  ViewParams transition_view_{};
   double sweep_base_z_m_ = 0.0;  // the height the intermediate sweeps start from (plan_sweeps)
   std::uint32_t landmark_ = 0;
   bool return_direct_ = false;

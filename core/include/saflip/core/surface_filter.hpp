@@ -22,7 +22,8 @@
 //     rings a stride below and above it) slopes less than floor_slope_max - ground, bench floors
 //     and berms, told from faces of any angle by the organised scan's local slope.
 //   Of the floor points, the highest one nearer than d_view - kNearFloorMargin_m is kept
-//   (near_floor_top_z_m), and the highest one nearer than d_view (view_floor_top_z_m).
+//   (near_floor_top_z_m), and the highest one nearer than d_view + kNearFloorMargin_m
+//   (view_floor_top_z_m).
 // FilterMode::kNone keeps every finite point (the paper's raw behaviour).
 
 #include <Eigen/Core>
@@ -101,9 +102,10 @@ class ScanProcessor {
   /// nearer than the face
   /// (the mission keeps its view poses high enough above it, see Mission::set_view_floor).
   [[nodiscard]] float near_floor_top_z_m() const { return near_floor_top_z_m_; }
-  /// The same for floor points nearer than d_view itself: from a view pose held above a floor, the
-  /// floor is still in the scan's wider cone just inside d_view, so the mission keeps its bound
-  /// while this sees the floor (Mission::set_view_floor).
+  /// The same for floor points nearer than d_view + kNearFloorMargin_m: from a view pose held above
+  /// a floor, the floor is still in the scan's wider cone about d_view away, so the mission keeps
+  /// its bound while this sees the floor; and a berm right behind a bench crest lies there too
+  /// (Mission::set_view_floor, the crest transition).
   [[nodiscard]] float view_floor_top_z_m() const { return view_floor_top_z_m_; }
   /// Points the filter kept whose map coordinates were not finite (dropped), since init.
   [[nodiscard]] std::uint32_t non_finite_points() const { return non_finite_; }
