@@ -175,8 +175,8 @@ void Mission::set_view_floor(double near_floor_top_z_m, double view_floor_top_z_
   // The capture tolerance (DESIGN 7.1): a vehicle that stands within it of the view pose still
   // keeps the floor out of the image's near range.
   constexpr double kCaptureTolerance_m = 0.5;
-  // The held floor is the same floor while the scan sees one within d_view no lower than this
-  // under it (the pit floor's own roughness is 0.3 m).
+  // The held floor is the same floor while the scan sees one within d_view + 1 m no lower than
+  // this under it (the pit floor's own roughness is 0.3 m).
   constexpr double kFloorHoldBand_m = 1.0;
   if (!transition_.active && !std::isfinite(near_floor_top_z_m) && std::isfinite(view_floor_top_z_m)) {
     berm_top_z_m_ = view_floor_top_z_m;  // a floor at about d_view: a berm behind a crest, maybe
@@ -483,8 +483,8 @@ double Mission::surface_cut_z_m() const {
 }
 
 void Mission::maybe_start_transition(const MissionInput& in) {
-  if (transition_.active || params_.view.rule == StepRule::kPaper || rise_steps_ == 0 || sweep_target_ % 2 != 0 ||
-      !std::isfinite(berm_top_z_m_)) {
+  // rise_steps_ is 0 under the paper's rule (no sweeps), so it never starts a transition.
+  if (transition_.active || rise_steps_ == 0 || sweep_target_ % 2 != 0 || !std::isfinite(berm_top_z_m_)) {
     return;
   }
   const double z = in.vehicle.p_map_m.z();
@@ -615,12 +615,13 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
     }
     new_target();
     if (transition_.active) {
+      // Each transition sweep is a sweep of its own at the same height, and so is the one after.
       ++transition_.phase;
-      force_sweep_event_ = true;  // each transition sweep is a sweep of its own, at the same height
-      if (transition_.phase > transition_.sweeps && transition_.phase > 1) {
+      force_sweep_event_ = true;
+      // sweeps is set at phase 1's first cycle (its distance measured), so 0 means not yet.
+      if (transition_.sweeps > 0 && transition_.phase > transition_.sweeps) {
         transition_.active = false;
         last_transition_z_m_ = transition_.z_m;
-        force_sweep_event_ = true;
       }
       continue;
     }

@@ -69,7 +69,7 @@ Eigen::Vector2d span_normal(const NearestSource& surface, const Eigen::Vector3d&
   const double len = normal.norm();
   // Both probes must find points a fair part of the span apart: at an external corner both find
   // the corner's edge, and the chord between two LiDAR points a few centimetres apart there points
-  // anywhere - it turned the camera 118 deg past the corner, toward the face behind it at 57 m,
+  // anywhere - it turned the camera to 114 deg, past the corner toward the face behind it at 57 m,
   // and the next step was vetoed for its length.
   if (!(len >= kMinChordOfSpan * span_m) || !(normal.dot(direct) > 0.0)) {
     return direct;

@@ -12,7 +12,8 @@ saflip_add_test(NAME test_planner_mission SOURCES test_mission.cpp LIBS saflip_p
 saflip_add_test(NAME test_planner_non_finite SOURCES test_non_finite.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_paper_rule SOURCES test_paper_rule.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_transit SOURCES test_transit.cpp LIBS saflip_planner_test_scene)
-saflip_add_test(NAME test_planner_alloc SOURCES test_planner_alloc.cpp LIBS saflip_core saflip_test_support)
+saflip_add_test(NAME test_planner_alloc SOURCES test_planner_alloc.cpp LIBS saflip_core saflip_test_support
+                saflip_planner_test_scene)
 saflip_add_library(NAME saflip_planner_test_clouds SOURCES cloud_files.cpp DEPENDS Eigen3::Eigen)
 saflip_add_test(NAME test_point_cloud_io SOURCES test_point_cloud_io.cpp LIBS saflip_sim_io saflip_planner_test_clouds)
 # Runs the real `saflip` binary (a host tool: not in a flight-only build).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 namespace saflip::test {
@@ -51,6 +52,27 @@ Scene single_point(const Eigen::Vector3f& p) {
 
 Scene no_return() {
   return single_point(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+}
+
+Scene leaning_x(double x0, double angle_deg, double y0, double y1, double z0, double z1, double step_m) {
+  Scene s;
+  const double cot = 1.0 / std::tan(angle_deg * std::numbers::pi / 180.0);
+  for (double y = y0; y <= y1 + 1e-9; y += step_m) {
+    std::uint32_t rings = 0;
+    for (double z = z0; z <= z1 + 1e-9; z += step_m) {
+      s.points.emplace_back(static_cast<float>(x0 + z * cot), static_cast<float>(y), static_cast<float>(z));
+      ++rings;
+    }
+    s.rings = rings;
+    ++s.columns;
+  }
+  return s;
+}
+
+Scene two_bench_faces() {
+  return join(
+      join(plane_x(20.0F, -30.0F, 70.0F, -10.0F, 12.0F, 0.5F), plane_z(12.0F, 20.5F, 27.5F, -30.0F, 70.0F, 0.5F)),
+      plane_x(28.0F, -30.0F, 70.0F, 12.0F, 30.0F, 0.5F));
 }
 
 Scene join(const Scene& a, const Scene& b) {

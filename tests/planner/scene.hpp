@@ -33,6 +33,12 @@ Scene single_point(const Eigen::Vector3f& p);
 Scene no_return();
 /// Columns of b appended to a; the shorter columns are padded with NaN (no return).
 Scene join(const Scene& a, const Scene& b);
+/// A face leaning back at `angle_deg` from the horizontal, x = x0 + z cot(angle): columns along y
+/// (y0..y1), rings up the slope (z0..z1), spacing `step_m` in y and z.
+Scene leaning_x(double x0, double angle_deg, double y0, double y1, double z0, double z1, double step_m);
+/// A bench seen from x < 0: a face x = 20 up to its crest at z = 12, an 8 m berm (z = 12,
+/// x 20.5..27.5), the upper face x = 28 from 12 to 30 m; y from -30 to 70, 0.5 m grid.
+Scene two_bench_faces();
 
 /// A scene with its index, ready to answer as a NearestSource.
 class IndexedScene {

@@ -3,8 +3,10 @@
 // here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "saflip/core/planner.hpp"
 #include "scene.hpp"
@@ -171,28 +173,12 @@ TEST(Mission, GivenRowsOnlyTwoAndAHalfStepsApart_WhenFlown_ThenTwoSweepsAreOneSt
   EXPECT_NEAR(z[3], -8.0, 0.3);
 }
 
-// A face leaning back at 60 deg, x = 20 + z cot(60 deg): columns along y, rings up the slope.
-test::Scene leaning_60() {
-  test::Scene s;
-  const double cot = 1.0 / std::tan(60.0 * kDeg);
-  for (double y = -30.0; y <= 60.0 + 1e-9; y += 0.5) {
-    std::uint32_t rings = 0;
-    for (double z = -30.0; z <= 15.0 + 1e-9; z += 0.5) {
-      s.points.emplace_back(static_cast<float>(20.0 + z * cot), static_cast<float>(y), static_cast<float>(z));
-      ++rings;
-    }
-    s.rings = rings;
-    ++s.columns;
-  }
-  return s;
-}
-
 TEST(Mission, GivenAFaceLeaningBack60Deg_WhenSweepingBetweenRows_ThenSweepsHoldTheirHeightsAndAreSpacedForTheLean) {
   // A level camera 20 m from a 60 deg face keeps gamma_V = 0.8 of its surface hits in an image
   // 2.09 m higher, not d_vov = 3.31 m (Mission::sweep_spacing_m: 2.71 m keeps 0.8 of its rows,
   // but the upper image, nearer the rock, sees less of each row). Rows 9.9 m apart (three d_vov):
   // the fewest odd count of 2.09 m climbs is 5, and 5 even climbs of 1.98 m are within 0.9 of it.
-  const test::Scene face = leaning_60();
+  const test::Scene face = test::leaning_x(20.0, 60.0, -30.0, 60.0, -30.0, 15.0, 0.5);
   const MissionRoute r =
       route({Vector3d(20, 0, 0), Vector3d(20, 40, 0), Vector3d(20, 40, -9.9), Vector3d(20, 0, -9.9)});
   const test::Flight f = fly_defaults(face, r, ViewPose{Vector3d(0, -20, 0), 0.0}, 400);
@@ -222,6 +208,22 @@ TEST(Mission, GivenAFaceLeaningBack60Deg_WhenSweepingBetweenRows_ThenSweepsHoldT
   EXPECT_GE(within_0_2, static_cast<int>(f.inspect_distance_m.size()) * 8 / 10);
 }
 
+// The lowest reference of every INSPECT cycle that published view poses, in cycle order.
+std::vector<double> inspect_view_lowest_z(const test::Flight& f) {
+  std::vector<double> z;
+  for (const core::MissionOutput& o : f.outputs) {
+    if (o.state != MissionState::kInspect || !o.view_poses) {
+      continue;
+    }
+    double lowest = o.references[0].p_map_m.z();
+    for (std::uint32_t i = 1; i < o.reference_count; ++i) {
+      lowest = std::min(lowest, o.references[i].p_map_m.z());
+    }
+    z.push_back(lowest);
+  }
+  return z;
+}
+
 TEST(Mission, GivenARowDrawn6mOverAFloor_WhenFlown_ThenViewPosesStayHighEnoughToKeepTheFloorAtDViewOrFarther) {
   // Floor z = 0 up to the wall x = 20: from 6 m, the bottom of a 45 deg image holds the floor at
   // 6 / sin(22.5 deg) = 15.7 m. The row is flown at d_view sin(beta/2) + 0.5 = 8.15 m instead, and
@@ -233,18 +235,11 @@ TEST(Mission, GivenARowDrawn6mOverAFloor_WhenFlown_ThenViewPosesStayHighEnoughTo
   ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
   EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 1);
   const double lowest_m = 20.0 * std::sin(45.0 * kDeg / 2.0) + 0.5;
-  int inspect = 0;
-  for (std::size_t k = 0; k < f.outputs.size(); ++k) {
-    const core::MissionOutput& o = f.outputs[k];
-    if (o.state != MissionState::kInspect || !o.view_poses) {
-      continue;
-    }
-    ++inspect;
-    for (std::uint32_t i = 0; i < o.reference_count; ++i) {
-      EXPECT_GE(o.references[i].p_map_m.z(), lowest_m - 1e-6) << k;
-    }
+  const std::vector<double> z = inspect_view_lowest_z(f);
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    EXPECT_GE(z[k], lowest_m - 1e-6) << k;
   }
-  EXPECT_GT(inspect, 5);
+  EXPECT_GT(z.size(), 5U);
   const Sweeps sweeps = sweeps_of(f);
   ASSERT_FALSE(sweeps.z.empty());
   EXPECT_NEAR(sweeps.z.front(), lowest_m, 0.3);
@@ -262,22 +257,16 @@ TEST(Mission, GivenAFloorSeenNearOnlyFromBelowTheBound_WhenFlown_ThenTheBoundHol
   const test::Flight f = fly_defaults(site, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 300);
   ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
   const double lowest_m = 20.0 * std::sin(45.0 * kDeg / 2.0) + 0.5;
+  const std::vector<double> z = inspect_view_lowest_z(f);
   bool bound_set = false;
-  int inspect = 0;
-  for (std::size_t k = 0; k < f.outputs.size(); ++k) {
-    const core::MissionOutput& o = f.outputs[k];
-    if (o.state != MissionState::kInspect || !o.view_poses) {
-      continue;
-    }
-    ++inspect;
-    const double z = o.reference.p_map_m.z();
-    bound_set = bound_set || z >= lowest_m - 1e-6;
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    bound_set = bound_set || z[k] >= lowest_m - 1e-6;
     if (bound_set) {
-      EXPECT_GE(z, lowest_m - 1e-6) << k;
+      EXPECT_GE(z[k], lowest_m - 1e-6) << k;
     }
   }
   EXPECT_TRUE(bound_set);
-  EXPECT_GT(inspect, 5);
+  EXPECT_GT(z.size(), 5U);
 }
 
 // A bench: face x = 20 up to its crest at z = 12, an 8 m berm, the upper face x = 28 up to 30 m;
@@ -285,9 +274,7 @@ TEST(Mission, GivenAFloorSeenNearOnlyFromBelowTheBound_WhenFlown_ThenTheBoundHol
 // crest (x = 1.5 m at z_t), above it to the upper face (x = 8 m): the transition sweeps at z_t
 // step from one to the other, each holding the upper face at least 0.9 as far as the last.
 TEST(Mission, GivenRowsOnTwoBenchFaces_WhenSweepingOverTheCrest_ThenTransitionSweepsAtZtStepInTowardTheUpperFace) {
-  const test::Scene bench = test::join(test::join(test::plane_x(20.0F, -30.0F, 70.0F, -10.0F, 12.0F, 0.5F),
-                                                  test::plane_z(12.0F, 20.5F, 27.5F, -30.0F, 70.0F, 0.5F)),
-                                       test::plane_x(28.0F, -30.0F, 70.0F, 12.0F, 30.0F, 0.5F));
+  const test::Scene bench = test::two_bench_faces();
   const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6), Vector3d(28, 40, 22), Vector3d(28, 0, 22)});
   const test::Flight f = fly_defaults(bench, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 900);
   ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";

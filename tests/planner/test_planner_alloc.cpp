@@ -2,9 +2,12 @@
 // no heap allocation and no page fault after start-up.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "saflip/core/planner.hpp"
 #include "saflip/test/alloc_guard.hpp"
 #include "saflip/test/synthetic_scan.hpp"
+#include "scene.hpp"
 
 namespace saflip {
 namespace {
@@ -75,6 +78,56 @@ TEST(
     PlannerAlloc,
     GivenTheDefaultsFaceSpanDistanceAtRefAndFloorRejection_WhenCyclingThroughTransitHoldAndResume_ThenNoAllocationNoFault) {
   expect_cycles_allocation_free(true);
+}
+
+// A whole mission with the defaults over a bench - rows on two faces, the sweeps between them, the
+// crest transition with its cut scan (Mission: surface_cut_z_m) - every cycle under the guard,
+// start to DONE; the ideal vehicle lands on each reference. The same flight once before, unguarded,
+// touches every buffer (start-up), as on board before take-off.
+struct BenchFlight {
+  MissionState state = MissionState::kTransit;
+  int cycles = 0;
+  int cut_cycles = 0;  // cycles that planned the next scan cut for a crest transition
+};
+
+BenchFlight fly_bench(core::Planner& planner, const test::Scene& bench) {
+  BenchFlight f;
+  const core::ScanView scan{bench.points, bench.rings, bench.columns, core::Transform::Identity()};
+  core::ViewPose vehicle{Vector3d(0, -10, 6), 0.0};
+  planner.mission().reset();
+  if (!planner.mission().start(0, vehicle)) {
+    f.state = MissionState::kIdle;
+    return f;
+  }
+  for (; f.cycles < 900 && f.state != MissionState::kDone && f.state != MissionState::kAbort; ++f.cycles) {
+    const std::int64_t t = std::int64_t{f.cycles} * 100'000'000;
+    const core::MissionOutput& out = planner.cycle(scan, core::MissionInput{t, vehicle, core::SensorTimes{t, t, t}});
+    f.state = out.state;
+    f.cut_cycles += std::isfinite(planner.mission().surface_cut_z_m()) ? 1 : 0;
+    planner.mission().events().clear();
+    if (out.has_reference) {
+      vehicle = out.reference;
+    }
+  }
+  return f;
+}
+
+TEST(PlannerAlloc, GivenSweepsOverABenchCrest_WhenFlyingTheWholeMission_ThenNoAllocationNoFault) {
+  const test::Scene bench = test::two_bench_faces();
+  core::MissionRoute route;
+  for (const Vector3d& w : {Vector3d(20, 0, 6), Vector3d(20, 40, 6), Vector3d(28, 40, 22), Vector3d(28, 0, 22)}) {
+    route.add(w);
+  }
+  auto planner = std::make_unique<core::Planner>();
+  ASSERT_TRUE(
+      planner->init(core::PlannerParams{}, route, static_cast<std::uint32_t>(bench.points.size()), bench.rings));
+  ASSERT_EQ(fly_bench(*planner, bench).state, MissionState::kDone);  // warm-up
+  test::AllocGuard guard;
+  const BenchFlight f = fly_bench(*planner, bench);
+  const test::AllocStats stats = guard.stop();
+  EXPECT_TRUE(test::no_alloc_no_fault(stats));
+  EXPECT_EQ(f.state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  EXPECT_GT(f.cut_cycles, 10);  // the transition sweeps flew under the guard
 }
 
 }  // namespace

@@ -73,18 +73,7 @@ TEST(ViewStep, GivenAFaceLeaningBack60Deg_WhenStepping_ThenTheHorizontalStepIsTa
   // x = 20 + z cot(60 deg): from the origin the nearest point lies d = 20 sin(60 deg) = 17.3 m away
   // along nu_x = (sin 60, 0, -cos 60), and the level camera meets the face at x = 20: its image
   // is as wide as at 20 m, so d_hov is taken there.
-  test::Scene face;
-  const double cot = 1.0 / std::tan(60.0 * kDeg);
-  for (double y = -20.0; y <= 20.0 + 1e-9; y += 0.25) {
-    std::uint32_t rings = 0;
-    for (double z = -15.0; z <= 15.0 + 1e-9; z += 0.25) {
-      face.points.emplace_back(static_cast<float>(20.0 + z * cot), static_cast<float>(y), static_cast<float>(z));
-      ++rings;
-    }
-    face.rings = rings;
-    ++face.columns;
-  }
-  const test::IndexedScene leaning(std::move(face));
+  const test::IndexedScene leaning(test::leaning_x(20.0, 60.0, -20.0, 20.0, -15.0, 15.0, 0.25));
   ViewParams p = equations();
   p.hov_at_level_distance = true;
   const ViewPose start{Vector3d::Zero(), 0.0};

@@ -142,11 +142,11 @@ class Mission {
 
   /// The floor under the view (ScanProcessor): `near_floor_top_z_m`, the highest floor point the
   /// last scan saw nearer than d_view - kNearFloorMargin_m, and `view_floor_top_z_m`, the highest
-  /// nearer than d_view + kNearFloorMargin_m; NaN for none. A near floor sets the bound: no view pose of saflip's rule
-  /// goes lower than d_view sin(beta/2) above it, plus the capture tolerance (0.5 m) - lower, the
-  /// floor fills the bottom of the image nearer than the face (a row drawn 6 m over a pit floor
-  /// put the floor at 15.7 m in every image) and the image misses d_view however the vehicle
-  /// stands. The bound stays while the floor is still seen within d_view + 1 m no more than
+  /// nearer than d_view + kNearFloorMargin_m; NaN for none. A near floor sets the bound: no view
+  /// pose of saflip's rule goes lower than d_view sin(beta/2) above it, plus the capture tolerance
+  /// (0.5 m) - lower, the floor fills the bottom of the image nearer than the face (a row drawn
+  /// 6 m over a pit floor put the floor at 15.7 m in every image) and the image misses d_view
+  /// however the vehicle stands. The bound stays while the floor is still seen within d_view + 1 m no more than
   /// kFloorHoldBand_m below it: from the bound's own height the floor is no longer near, and
   /// without the hold the vehicle sank back and climbed again every few seconds. A berm behind a
   /// bench crest held at d_view lies no nearer than the crest, so it never sets the bound; seen

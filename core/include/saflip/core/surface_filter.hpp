@@ -99,8 +99,8 @@ class ScanProcessor {
   [[nodiscard]] std::uint32_t floor_points() const { return floor_; }
   /// The highest floor point of the last scan (map z) that lies inside the view cone nearer than
   /// d_view - kNearFloorMargin_m, or NaN when there is none: a floor that close is in the image,
-  /// nearer than the face
-  /// (the mission keeps its view poses high enough above it, see Mission::set_view_floor).
+  /// nearer than the face (the mission keeps its view poses high enough above it, see
+  /// Mission::set_view_floor).
   [[nodiscard]] float near_floor_top_z_m() const { return near_floor_top_z_m_; }
   /// The same for floor points nearer than d_view + kNearFloorMargin_m: from a view pose held above
   /// a floor, the floor is still in the scan's wider cone about d_view away, so the mission keeps
