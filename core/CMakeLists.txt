@@ -11,5 +11,6 @@ saflip_add_library(NAME saflip_core REALTIME
     src/safety.cpp
     src/mission.cpp
     src/planner.cpp
+    src/cut_clearance.cpp
     src/scan_deskew.cpp
   DEPENDS Eigen3::Eigen)

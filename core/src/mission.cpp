@@ -338,7 +338,11 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   rule.v_direction = directions_.v;
   rule.sweep_h = sweep_h_;
   rule.paper = params_.view.rule == StepRule::kPaper;
-  rule.min_z_m = rule.paper ? floor_z_m_ : std::max(floor_z_m_, view_floor_z_m_);
+  // In a crest transition's sweeps the cut surface's clear height (fly_transition_height) keeps
+  // the berm out of the image's near range, exactly: the floor bound, held from the berm seen
+  // nearer than d_view - 1 m before the cut, put every image a metre above it (the berm 22 m away).
+  const bool cut_sweep = transition_.active && transition_.phase > 0;
+  rule.min_z_m = rule.paper || cut_sweep ? floor_z_m_ : std::max(floor_z_m_, view_floor_z_m_);
   return rule;
 }
 
@@ -491,7 +495,10 @@ void Mission::maybe_start_transition(const MissionInput& in) {
   const double z_t = berm_top_z_m_ + params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0);
   const Eigen::Vector3d climb = target();
   const bool berm_between_rows = berm_top_z_m_ > floor_z_m_ + 1.0 && berm_top_z_m_ < z - 1.0;
-  if (!berm_between_rows || !(z < z_t - 0.5) || !(climb.z() > z_t - 0.5) || !(z_t > last_transition_z_m_ + 2.0)) {
+  // The climb passes z_t, or the sweep just flown was at it (within the capture tolerance): that
+  // sweep held d_view to the crest, and the climb alone would join it to the upper face.
+  const bool passes_z_t = z < z_t + 0.5 && climb.z() > z_t - 0.5 && climb.z() > z + 0.5;
+  if (!berm_between_rows || !passes_z_t || !(z_t > last_transition_z_m_ + 2.0)) {
     return;
   }
   const Eigen::Vector2d far = route_.waypoints_map_m[landmark_ - 2].head<2>();
@@ -499,17 +506,36 @@ void Mission::maybe_start_transition(const MissionInput& in) {
   transition_ = Transition{};
   transition_.active = true;
   transition_.z_m = z_t;
+  transition_.sweep_z_m = z_t;
   transition_.cut_z_m = berm_top_z_m_ + 1.0;
   transition_.start_xy = climb.head<2>();
   transition_.other_xy = (transition_.start_xy - near).norm() <= (transition_.start_xy - far).norm() ? far : near;
   new_target();
 }
 
+void Mission::fly_transition_height(ViewStep& step, const SignRule& rule) {
+  if (cut_surface_ == nullptr) {
+    return;
+  }
+  // z_t is the berm's height from the floor seen before the transition: the rounded crest edge,
+  // up to a metre below the berm proper, whose bumps and the pit's curve move it along the sweep
+  // too. Half a vertical step bounds what one stray return can do.
+  const ViewPose& ref = step.ref;
+  const double z_m =
+      cut_surface_->clear_height_m(ref.p_map_m.head<2>(), ref.yaw_rad + params_.view.camera_yaw_rad, params_.view);
+  if (!std::isfinite(z_m)) {
+    return;  // nothing of the cut surface near the image: the height it has
+  }
+  const double band_m = 0.5 * vertical_step_m(params_.view, params_.view.d_view_m);
+  transition_.sweep_z_m = std::clamp(z_m, transition_.z_m - band_m, transition_.z_m + band_m);
+  step.ref.p_map_m.z() = std::max(transition_.sweep_z_m, rule.min_z_m);
+}
+
 Eigen::Vector3d Mission::target() const {
   if (transition_.active) {
     const bool other = transition_.phase % 2 == 1;
     const Eigen::Vector2d& xy = other ? transition_.other_xy : transition_.start_xy;
-    return Eigen::Vector3d(xy.x(), xy.y(), transition_.z_m);
+    return Eigen::Vector3d(xy.x(), xy.y(), transition_.phase == 0 ? transition_.z_m : transition_.sweep_z_m);
   }
   if (sweep_target_ >= sweep_targets_) {
     return route_.waypoints_map_m[landmark_];
@@ -644,6 +670,9 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
       return Attempt{true, EventReason::kNoSurface};
     }
     plan_sweeps();
+  }
+  if (transition_.active && transition_.phase > 0) {
+    fly_transition_height(first, rule);
   }
   horizon_.size = 1;
   horizon_.status = StepStatus::kOk;

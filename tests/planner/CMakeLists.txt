@@ -7,6 +7,7 @@ saflip_add_test(NAME test_planner_sign_hysteresis SOURCES test_sign_hysteresis.c
 saflip_add_test(NAME test_planner_rough_face SOURCES test_rough_face.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_horizon SOURCES test_horizon.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_surface_filter SOURCES test_surface_filter.cpp LIBS saflip_planner_test_scene)
+saflip_add_test(NAME test_planner_cut_clearance SOURCES test_cut_clearance.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_safety SOURCES test_safety.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_mission SOURCES test_mission.cpp LIBS saflip_planner_test_scene)
 saflip_add_test(NAME test_planner_non_finite SOURCES test_non_finite.cpp LIBS saflip_planner_test_scene)

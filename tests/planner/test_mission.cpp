@@ -308,6 +308,37 @@ TEST(Mission, GivenRowsOnTwoBenchFaces_WhenSweepingOverTheCrest_ThenTransitionSw
   EXPECT_GE(test::count_events(f, EventReason::kHorizontalSweep, MissionState::kInspect), 7);
 }
 
+TEST(Mission, GivenABermBehindARoundedCrestEdge_WhenTransitionSweepsFly_ThenTheirImagesMeetTheBermAtDView) {
+  // The crest's edge (1 m, 0.8 m below the berm) is all the floor the sweeps below see within
+  // d_view + 1 m, so z_t from it is 0.8 m low and the image bottom would meet the berm 18 m
+  // away. The transition sweeps fly at the height from which the berm itself is d_view away.
+  const test::Scene bench = test::join(test::join(test::join(test::plane_x(20.0F, -30.0F, 70.0F, -10.0F, 11.2F, 0.5F),
+                                                             test::plane_z(11.2F, 20.5F, 21.5F, -30.0F, 70.0F, 0.5F)),
+                                                  test::plane_z(12.0F, 22.0F, 27.5F, -30.0F, 70.0F, 0.5F)),
+                                       test::plane_x(28.0F, -30.0F, 70.0F, 12.0F, 30.0F, 0.5F));
+  const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6), Vector3d(28, 40, 22), Vector3d(28, 0, 22)});
+  const test::Flight f = fly_defaults(bench, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 900);
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  const double beta_2 = 45.0 * kDeg / 2.0;
+  const double berm_at_d_view_z = 12.0 + 20.0 * std::sin(beta_2);
+  int steps = 0;
+  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
+    const ViewPose& a = f.path[k];
+    const ViewPose& b = f.path[k + 1];
+    // Sweep steps standing in from the crest-held standoff (x 0.8-1.5) toward the upper face's
+    // (x = 8): the transition's.
+    const bool transition_sweep = f.outputs[k].state == MissionState::kInspect &&
+                                  std::abs(b.p_map_m.y() - a.p_map_m.y()) >= 1.0 && b.p_map_m.x() > 2.5 &&
+                                  b.p_map_m.x() < 7.5 && b.p_map_m.z() < 21.0;
+    if (!transition_sweep) {
+      continue;
+    }
+    ++steps;
+    EXPECT_NEAR(b.p_map_m.z(), berm_at_d_view_z, 0.15) << "x " << b.p_map_m.x() << " y " << b.p_map_m.y();
+  }
+  EXPECT_GE(steps, 10);
+}
+
 TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {
   // Landmarks drawn on x = 20 (old model); the face is now at x = 30.
   const test::Scene wall = test::plane_x(30.0F, -30.0F, 60.0F, -22.0F, 12.0F, 0.5F);
