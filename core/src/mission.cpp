@@ -486,19 +486,43 @@ double Mission::surface_cut_z_m() const {
   return transition_.active && transition_.phase > 0 ? transition_.cut_z_m : std::numeric_limits<double>::quiet_NaN();
 }
 
+double Mission::transition_band_m() const {
+  return 0.5 * vertical_step_m(params_.view, params_.view.d_view_m);
+}
+
 void Mission::maybe_start_transition(const MissionInput& in) {
   // rise_steps_ is 0 under the paper's rule (no sweeps), so it never starts a transition.
   if (transition_.active || rise_steps_ == 0 || sweep_target_ % 2 != 0 || !std::isfinite(berm_top_z_m_)) {
     return;
   }
   const double z = in.vehicle.p_map_m.z();
-  const double z_t = berm_top_z_m_ + params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0);
+  const double rise_m = params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0);
+  const double band_m = transition_band_m();
+  const double z_floor = berm_top_z_m_ + rise_m;  // z_t from the floor seen: the rounded crest edge's
   const Eigen::Vector3d climb = target();
   const bool berm_between_rows = berm_top_z_m_ > floor_z_m_ + 1.0 && berm_top_z_m_ < z - 1.0;
-  // The climb passes z_t, or the sweep just flown was at it (within the capture tolerance): that
-  // sweep held d_view to the crest, and the climb alone would join it to the upper face.
-  const bool passes_z_t = z < z_t + 0.5 && climb.z() > z_t - 0.5 && climb.z() > z + 0.5;
-  if (!berm_between_rows || !passes_z_t || !(z_t > last_transition_z_m_ + 2.0)) {
+  // Cheap tests first, for any z_t the scan can still give (below): the pass over it comes last.
+  if (!berm_between_rows || !(z < z_floor + band_m + 0.5) || !(climb.z() > z_floor - 0.1) || !(climb.z() > z + 0.5) ||
+      !(z_floor > last_transition_z_m_ + 2.0)) {
+    return;
+  }
+  // The floor seen within d_view + 1 m is the crest's rounded edge, up to a metre below the
+  // berm; from the sweep below the crest the scan already sees the berm behind it, and the height
+  // from which it stays d_view away in the image is z_t itself.
+  double z_t = z_floor;
+  if (scan_points_ != nullptr) {
+    const double z_clear =
+        scan_points_->clear_height_m(in.vehicle.p_map_m.head<2>(), in.vehicle.yaw_rad + params_.view.camera_yaw_rad,
+                                     params_.view, berm_top_z_m_ + 1.0);
+    if (std::isfinite(z_clear)) {
+      z_t = std::clamp(z_clear, z_floor, z_floor + band_m);
+    }
+  }
+  // The climb reaches z_t (a climb short of it flies its sweep first, so the sweep below the
+  // transition is no more than one spacing under it), or the sweep just flown was at z_t (within
+  // the capture tolerance): that sweep held d_view to the crest, and the climb alone would join
+  // it to the upper face.
+  if (!(z < z_t + 0.5) || !(climb.z() > z_t - 0.1) || !(z_t > last_transition_z_m_ + 2.0)) {
     return;
   }
   const Eigen::Vector2d far = route_.waypoints_map_m[landmark_ - 2].head<2>();
@@ -507,26 +531,25 @@ void Mission::maybe_start_transition(const MissionInput& in) {
   transition_.active = true;
   transition_.z_m = z_t;
   transition_.sweep_z_m = z_t;
-  transition_.cut_z_m = berm_top_z_m_ + 1.0;
+  transition_.cut_z_m = z_t - rise_m + 1.0;  // a metre over the berm z_t stands on
   transition_.start_xy = climb.head<2>();
   transition_.other_xy = (transition_.start_xy - near).norm() <= (transition_.start_xy - far).norm() ? far : near;
   new_target();
 }
 
 void Mission::fly_transition_height(ViewStep& step, const SignRule& rule) {
-  if (cut_surface_ == nullptr) {
+  if (scan_points_ == nullptr || !std::isfinite(cut_applied_z_m_)) {
     return;
   }
-  // z_t is the berm's height from the floor seen before the transition: the rounded crest edge,
-  // up to a metre below the berm proper, whose bumps and the pit's curve move it along the sweep
-  // too. Half a vertical step bounds what one stray return can do.
+  // The berm's bumps and the pit's curve move the height along the sweep. Half a vertical step
+  // bounds what one stray return can do.
   const ViewPose& ref = step.ref;
-  const double z_m =
-      cut_surface_->clear_height_m(ref.p_map_m.head<2>(), ref.yaw_rad + params_.view.camera_yaw_rad, params_.view);
+  const double z_m = scan_points_->clear_height_m(ref.p_map_m.head<2>(), ref.yaw_rad + params_.view.camera_yaw_rad,
+                                                  params_.view, cut_applied_z_m_);
   if (!std::isfinite(z_m)) {
     return;  // nothing of the cut surface near the image: the height it has
   }
-  const double band_m = 0.5 * vertical_step_m(params_.view, params_.view.d_view_m);
+  const double band_m = transition_band_m();
   transition_.sweep_z_m = std::clamp(z_m, transition_.z_m - band_m, transition_.z_m + band_m);
   step.ref.p_map_m.z() = std::max(transition_.sweep_z_m, rule.min_z_m);
 }
@@ -620,13 +643,16 @@ Mission::Attempt Mission::plan_toward_landmark(const MissionInput& in, const Nea
         }
         transition_.d0_m = probe.frame.d_m;
         const double steps = std::ceil(std::log(params_.view.d_view_m / transition_.d0_m) / std::log(kTransitionRatio));
-        const double sweeps = std::max(2.0, 2.0 * std::ceil((steps - 1.0) / 2.0));
+        // The first sweep holds d0, right above the sweep below: the two differ in height only, as
+        // any two sweeps do. Each next one steps in by the ratio, and the sweep above the last one
+        // holds d_view.
+        const double sweeps = std::max(2.0, 2.0 * std::ceil(steps / 2.0));
         transition_.sweeps = static_cast<std::uint32_t>(std::min(sweeps, 8.0));
-        transition_.ratio = std::pow(params_.view.d_view_m / transition_.d0_m, 1.0 / (transition_.sweeps + 1.0));
+        transition_.ratio = std::pow(params_.view.d_view_m / transition_.d0_m, 1.0 / transition_.sweeps);
       }
       transition_view_ = params_.view;
       transition_view_.d_view_m =
-          transition_.d0_m * std::pow(transition_.ratio, static_cast<double>(transition_.phase));
+          transition_.d0_m * std::pow(transition_.ratio, static_cast<double>(transition_.phase - 1));
     }
     rule = rule_toward(target());
     rule.max_landmark_depth_m = rule.paper ? 0.0 : params_.view.d_view_m;

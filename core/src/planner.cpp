@@ -38,10 +38,10 @@ const MissionOutput& Planner::cycle(const ScanView& scan, const MissionInput& in
   const OrganisedSource all_sensor(all_index_, scan.points_sensor);
   const SensorFrameSource all(all_sensor, scan.T_map_sensor);
   mission_.set_view_floor(scan_.near_floor_top_z_m(), scan_.view_floor_top_z_m());
-  const CutSurface cut_surface{scan.points_sensor, scan.T_map_sensor, cut_z_m};
-  mission_.set_cut_surface(cut && ok ? &cut_surface : nullptr);
+  const ScanPoints points{scan.points_sensor, scan.T_map_sensor};
+  mission_.set_scan_points(ok ? &points : nullptr);
   const MissionOutput& out = mission_.update(in, surface, all);
-  mission_.set_cut_surface(nullptr);  // it points into this call's scan
+  mission_.set_scan_points(nullptr);  // it points into this call's scan
   return out;
 }
 

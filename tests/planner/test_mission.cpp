@@ -292,7 +292,9 @@ TEST(Mission, GivenRowsOnTwoBenchFaces_WhenSweepingOverTheCrest_ThenTransitionSw
     }
   }
   // From the crest-held standoff (the upper face 26.5 m away) to d_view in distance ratios of at
-  // least 0.9: two transition sweeps (24.3 and 22.0 m) between them.
+  // least 0.9: four transition sweeps, the first at 26.5 m right above the sweep below (at the
+  // crest-held standoff the crest is the nearest in the image, so it flies at that sweep's
+  // height, not at z_t), then 24.9, 23.1 and 21.5 m at z_t.
   ASSERT_GE(x_at_zt.size(), 2U);
   const double crest_held_x = 20.0 - std::sqrt(20.0 * 20.0 - (z_t - 12.0) * (z_t - 12.0));
   std::vector<double> to_face_m{28.0 - crest_held_x};
@@ -308,35 +310,52 @@ TEST(Mission, GivenRowsOnTwoBenchFaces_WhenSweepingOverTheCrest_ThenTransitionSw
   EXPECT_GE(test::count_events(f, EventReason::kHorizontalSweep, MissionState::kInspect), 7);
 }
 
+// The nearest point of `s` inside a level camera's frustum at `pose` (the default 69.4 x 45 deg),
+// brute force: the viewing distance the simulator scores (DESIGN 7.1).
+double nearest_in_image_m(const test::Scene& s, const ViewPose& pose) {
+  const Vector3d ahead(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad), 0.0);
+  const Vector3d left(-ahead.y(), ahead.x(), 0.0);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3f& pf : s.points) {
+    const Vector3d r = pf.cast<double>() - pose.p_map_m;
+    const double f = r.dot(ahead);
+    if (!(f > 0.0) || std::abs(r.dot(left)) > f * std::tan(69.4 * kDeg / 2.0) ||
+        std::abs(r.z()) > f * std::tan(45.0 * kDeg / 2.0)) {
+      continue;
+    }
+    best = std::min(best, r.norm());
+  }
+  return best;
+}
+
 TEST(Mission, GivenABermBehindARoundedCrestEdge_WhenTransitionSweepsFly_ThenTheirImagesMeetTheBermAtDView) {
   // The crest's edge (1 m, 0.8 m below the berm) is all the floor the sweeps below see within
   // d_view + 1 m, so z_t from it is 0.8 m low and the image bottom would meet the berm 18 m
   // away. The transition sweeps fly at the height from which the berm itself is d_view away.
   const test::Scene bench = test::join(test::join(test::join(test::plane_x(20.0F, -30.0F, 70.0F, -10.0F, 11.2F, 0.5F),
                                                              test::plane_z(11.2F, 20.5F, 21.5F, -30.0F, 70.0F, 0.5F)),
-                                                  test::plane_z(12.0F, 22.0F, 27.5F, -30.0F, 70.0F, 0.5F)),
+                                                  test::plane_z(12.0F, 22.0F, 27.5F, -30.0F, 70.0F, 0.25F)),
                                        test::plane_x(28.0F, -30.0F, 70.0F, 12.0F, 30.0F, 0.5F));
   const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6), Vector3d(28, 40, 22), Vector3d(28, 0, 22)});
-  const test::Flight f = fly_defaults(bench, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 900);
+  const test::Flight f = fly_defaults(bench, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 1200);
   ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
-  const double beta_2 = 45.0 * kDeg / 2.0;
-  const double berm_at_d_view_z = 12.0 + 20.0 * std::sin(beta_2);
   int steps = 0;
-  for (std::size_t k = 0; k + 1 < f.path.size(); ++k) {
+  for (std::size_t k = 0; k + 1 < f.path.size() && f.path[k + 1].p_map_m.x() < 7.9; ++k) {
     const ViewPose& a = f.path[k];
     const ViewPose& b = f.path[k + 1];
-    // Sweep steps standing in from the crest-held standoff (x 0.8-1.5) toward the upper face's
-    // (x = 8): the transition's.
+    // Sweep steps out from the crest-held standoff (x 0.5-1.5), at and above z_t, before the
+    // vehicle first stands at the upper face's (x = 8): the transition's. The upper face is farther
+    // than d_view there, and the berm the nearest surface in the image.
     const bool transition_sweep = f.outputs[k].state == MissionState::kInspect &&
-                                  std::abs(b.p_map_m.y() - a.p_map_m.y()) >= 1.0 && b.p_map_m.x() > 2.5 &&
-                                  b.p_map_m.x() < 7.5 && b.p_map_m.z() < 21.0;
+                                  std::abs(b.p_map_m.y() - a.p_map_m.y()) >= 1.0 && b.p_map_m.z() > 18.0;
     if (!transition_sweep) {
       continue;
     }
     ++steps;
-    EXPECT_NEAR(b.p_map_m.z(), berm_at_d_view_z, 0.15) << "x " << b.p_map_m.x() << " y " << b.p_map_m.y();
+    EXPECT_NEAR(nearest_in_image_m(bench, b), 20.0, 0.25)
+        << "x " << b.p_map_m.x() << " y " << b.p_map_m.y() << " z " << b.p_map_m.z();
   }
-  EXPECT_GE(steps, 10);
+  EXPECT_GE(steps, 20);  // four transition sweeps
 }
 
 TEST(Mission, GivenWallReceded10mFromTheLandmarks_WhenFlown_ThenViewingDistanceIsStillDView) {

@@ -27,18 +27,17 @@ namespace saflip::core {
                                         const Eigen::Vector2d& camera_xy_map_m, double heading_rad,
                                         const ViewParams& view, double cut_z_m);
 
-/// One scan with the cut applied, for the mission to ask at the view pose it is about to publish
-/// (the berm moves along the sweep metre by metre: asked at the vehicle's own position, the
-/// answer was a step late and made the images worse than none). A view: the scan must outlive
-/// every call (the planner's cycle).
-struct CutSurface {
+/// One scan, for the mission to ask at the view pose it is about to publish (the berm moves
+/// along the sweep metre by metre: asked at the vehicle's own position, the answer was a step
+/// late and made the images worse than none). A view: the scan must outlive every call (the
+/// planner's cycle).
+struct ScanPoints {
   std::span<const Eigen::Vector3f> points_sensor;
   Transform T_map_sensor = Transform::Identity();
-  double cut_z_m = 0.0;
 
   /// cut_clear_height_m on this scan. No allocation; O(points).
   [[nodiscard]] double clear_height_m(const Eigen::Vector2d& camera_xy_map_m, double heading_rad,
-                                      const ViewParams& view) const {
+                                      const ViewParams& view, double cut_z_m) const {
     return cut_clear_height_m(points_sensor, T_map_sensor, camera_xy_map_m, heading_rad, view, cut_z_m);
   }
 };

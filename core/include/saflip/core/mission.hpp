@@ -49,14 +49,14 @@
 // the berm, 8 m farther in - and an image 27 m from that face keeps about 0.55 of itself in one
 // 20 m from it, however close the sweeps are in height. Only at z_t = berm + d_view sin(beta/2)
 // does every position in between see the berm at the bottom of its image at d_view. So when a
-// climb between sweeps would pass z_t of a berm seen (a floor within d_view + 1 m, above the
+// climb between sweeps would reach z_t of a berm seen (a floor within d_view + 1 m, above the
 // route's lowest landmark), or the sweep just flown was at z_t, the mission climbs to z_t, then
 // flies an even number of transition sweeps there with the crest and its face cut from the
-// surface of interest, each holding a distance to the upper face a constant ratio (at least 0.9)
-// nearer than the last, from where the climb stood down to d_view; then the climb goes on. Each
-// transition view pose flies at the height from which the berm, measured on the cut scan at that
-// pose, is no nearer than d_view in the image (cut_clear_height_m), within half a vertical step
-// of z_t.
+// surface of interest: the first holds the upper face where the sweep below stood, each next one
+// a constant ratio (at least 0.9) nearer, and the sweep above the last holds d_view; then the
+// climb goes on. z_t is measured on the scan (cut_clear_height_m: the lowest height from which
+// the berm is no nearer than d_view in the image), no lower than the floor seen gives it, and so
+// is each transition view pose's height, within half a vertical step of z_t.
 // planner.rule: paper does not sweep (it flies to W_t as the paper's rule does).
 //
 // Landmark progress is judged at the vehicle's position each cycle (the first step's frame); the
@@ -164,11 +164,11 @@ class Mission {
   /// set_surface_cut_applied before update(). O(1).
   [[nodiscard]] double surface_cut_z_m() const;
   void set_surface_cut_applied(double cut_z_m) { cut_applied_z_m_ = cut_z_m; }
-  /// With the cut applied, the scan it was applied to (nullptr otherwise), valid for the next
-  /// update() only: each transition sweep's view pose flies at the lowest height from which the
-  /// cut surface (the berm) stays out of the image's near range there, within half a vertical
-  /// step of z_t. O(1).
-  void set_cut_surface(const CutSurface* cut) { cut_surface_ = cut; }
+  /// The scan of the next update() (nullptr: none), valid for that update only. A crest
+  /// transition measures on it the lowest height from which the berm (the scan under the cut)
+  /// stays out of the image's near range: z_t when it starts, and each transition view pose's
+  /// height, within half a vertical step of z_t. O(1).
+  void set_scan_points(const ScanPoints* points) { scan_points_ = points; }
 
   /// One planning cycle. `surface`: the surface of interest; `all_points`: every point of the
   /// same scan (safety's clearance set). No allocation; O(N) queries.
@@ -220,6 +220,7 @@ class Mission {
   [[nodiscard]] bool plan_far_transit(const MissionInput& in, const NearestSource& surface);
   void maybe_start_transition(const MissionInput& in);
   void fly_transition_height(ViewStep& step, const SignRule& rule);
+  [[nodiscard]] double transition_band_m() const;
   [[nodiscard]] Eigen::Vector3d target() const;
   void emit(EventReason reason, std::int64_t t_ns);
 
@@ -240,7 +241,7 @@ class Mission {
     bool active = false;
     std::uint32_t phase = 0;  // 0: climb to z; 1..sweeps: sweep to alternating ends at z
     std::uint32_t sweeps = 0;
-    double z_m = 0.0;        // z_t, from the berm seen before the transition
+    double z_m = 0.0;        // z_t, from the berm seen when it started
     double sweep_z_m = 0.0;  // the height of the last view pose flown (the cut surface's clear height)
     double cut_z_m = 0.0;
     double d0_m = std::numeric_limits<double>::quiet_NaN();  // the upper face's distance at phase 1
@@ -252,7 +253,7 @@ class Mission {
   double berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();  // a floor seen within d_view + 1 m
   double last_transition_z_m_ = -std::numeric_limits<double>::infinity();
   double cut_applied_z_m_ = std::numeric_limits<double>::quiet_NaN();
-  const CutSurface* cut_surface_ = nullptr;
+  const ScanPoints* scan_points_ = nullptr;
   bool force_sweep_event_ = false;  // the next horizontal step starts a new sweep (same height)
   ViewParams transition_view_{};
   double sweep_base_z_m_ = 0.0;  // the height the intermediate sweeps start from (plan_sweeps)
