@@ -119,6 +119,7 @@ void Mission::reset() {
   floor_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
   transition_ = Transition{};
   berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
+  berm_sweep_ = kNoSweep;
   last_transition_z_m_ = -std::numeric_limits<double>::infinity();
   cut_applied_z_m_ = std::numeric_limits<double>::quiet_NaN();
   force_sweep_event_ = false;
@@ -178,8 +179,22 @@ void Mission::set_view_floor(double near_floor_top_z_m, double view_floor_top_z_
   // The held floor is the same floor while the scan sees one within d_view + 1 m no lower than
   // this under it (the pit floor's own roughness is 0.3 m).
   constexpr double kFloorHoldBand_m = 1.0;
-  if (!transition_.active && !std::isfinite(near_floor_top_z_m) && std::isfinite(view_floor_top_z_m)) {
-    berm_top_z_m_ = view_floor_top_z_m;  // a floor at about d_view: a berm behind a crest, maybe
+  // A floor at about d_view: a berm behind a crest, maybe. Its height is the mean over the sweep
+  // just flown (sweep targets are odd while sweeping): the highest point of one scan swung 0.9 m
+  // with a 0.5 m rough berm's bumps, and a climb judged on one such scan to fall short of z_t
+  // flew its sweep across the crest (side overlap 0.53).
+  if (!transition_.active && sweep_target_ % 2 == 1) {
+    if (berm_sweep_ != sweep_target_) {
+      berm_sweep_ = sweep_target_;
+      berm_sum_m_ = 0.0;
+      berm_count_ = 0;
+      berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
+    }
+    if (!std::isfinite(near_floor_top_z_m) && std::isfinite(view_floor_top_z_m)) {
+      berm_sum_m_ += view_floor_top_z_m;
+      ++berm_count_;
+      berm_top_z_m_ = berm_sum_m_ / static_cast<double>(berm_count_);
+    }
   }
   if (std::isfinite(near_floor_top_z_m)) {
     floor_top_z_m_ = near_floor_top_z_m;
@@ -375,6 +390,7 @@ void Mission::plan_sweeps() {
   lean_sum_ = 0.0;
   lean_count_ = 0;
   berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();
+  berm_sweep_ = kNoSweep;
   if (params_.view.rule == StepRule::kPaper || landmark_ < 2 || landmark_ >= route_.count) {
     return;
   }
@@ -497,32 +513,18 @@ void Mission::maybe_start_transition(const MissionInput& in) {
   }
   const double z = in.vehicle.p_map_m.z();
   const double rise_m = params_.view.d_view_m * std::sin(params_.view.vfov_rad / 2.0);
-  const double band_m = transition_band_m();
-  const double z_floor = berm_top_z_m_ + rise_m;  // z_t from the floor seen: the rounded crest edge's
+  // z_t from the floor seen: the crest's rounded edge, up to a metre under the berm proper; each
+  // transition view pose's own height is measured (fly_transition_height). Measured from the
+  // sweep below, the same clearance is the crest's, d_view away: the berm behind it is farther.
+  const double z_t = berm_top_z_m_ + rise_m;
   const Eigen::Vector3d climb = target();
   const bool berm_between_rows = berm_top_z_m_ > floor_z_m_ + 1.0 && berm_top_z_m_ < z - 1.0;
-  // Cheap tests first, for any z_t the scan can still give (below): the pass over it comes last.
-  if (!berm_between_rows || !(z < z_floor + band_m + 0.5) || !(climb.z() > z_floor - 0.1) || !(climb.z() > z + 0.5) ||
-      !(z_floor > last_transition_z_m_ + 2.0)) {
-    return;
-  }
-  // The floor seen within d_view + 1 m is the crest's rounded edge, up to a metre below the
-  // berm; from the sweep below the crest the scan already sees the berm behind it, and the height
-  // from which it stays d_view away in the image is z_t itself.
-  double z_t = z_floor;
-  if (scan_points_ != nullptr) {
-    const double z_clear =
-        scan_points_->clear_height_m(in.vehicle.p_map_m.head<2>(), in.vehicle.yaw_rad + params_.view.camera_yaw_rad,
-                                     params_.view, berm_top_z_m_ + 1.0);
-    if (std::isfinite(z_clear)) {
-      z_t = std::clamp(z_clear, z_floor, z_floor + band_m);
-    }
-  }
   // The climb reaches z_t (a climb short of it flies its sweep first, so the sweep below the
   // transition is no more than one spacing under it), or the sweep just flown was at z_t (within
   // the capture tolerance): that sweep held d_view to the crest, and the climb alone would join
   // it to the upper face.
-  if (!(z < z_t + 0.5) || !(climb.z() > z_t - 0.1) || !(z_t > last_transition_z_m_ + 2.0)) {
+  const bool reaches_z_t = z < z_t + 0.5 && climb.z() > z_t - 0.1 && climb.z() > z + 0.5;
+  if (!berm_between_rows || !reaches_z_t || !(z_t > last_transition_z_m_ + 2.0)) {
     return;
   }
   const Eigen::Vector2d far = route_.waypoints_map_m[landmark_ - 2].head<2>();
@@ -531,7 +533,7 @@ void Mission::maybe_start_transition(const MissionInput& in) {
   transition_.active = true;
   transition_.z_m = z_t;
   transition_.sweep_z_m = z_t;
-  transition_.cut_z_m = z_t - rise_m + 1.0;  // a metre over the berm z_t stands on
+  transition_.cut_z_m = berm_top_z_m_ + 1.0;
   transition_.start_xy = climb.head<2>();
   transition_.other_xy = (transition_.start_xy - near).norm() <= (transition_.start_xy - far).norm() ? far : near;
   new_target();
@@ -544,10 +546,11 @@ void Mission::fly_transition_height(ViewStep& step, const SignRule& rule) {
   // The berm's bumps and the pit's curve move the height along the sweep. Half a vertical step
   // bounds what one stray return can do.
   const ViewPose& ref = step.ref;
+  // Every point below the view pose: the upper face it holds at d_k >= d_view does not bind.
   const double z_m = scan_points_->clear_height_m(ref.p_map_m.head<2>(), ref.yaw_rad + params_.view.camera_yaw_rad,
-                                                  params_.view, cut_applied_z_m_);
+                                                  params_.view, ref.p_map_m.z());
   if (!std::isfinite(z_m)) {
-    return;  // nothing of the cut surface near the image: the height it has
+    return;  // nothing below near the image: the height it has
   }
   const double band_m = transition_band_m();
   transition_.sweep_z_m = std::clamp(z_m, transition_.z_m - band_m, transition_.z_m + band_m);

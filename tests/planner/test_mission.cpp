@@ -310,6 +310,30 @@ TEST(Mission, GivenRowsOnTwoBenchFaces_WhenSweepingOverTheCrest_ThenTransitionSw
   EXPECT_GE(test::count_events(f, EventReason::kHorizontalSweep, MissionState::kInspect), 7);
 }
 
+TEST(Mission, GivenAPileOnTheBermSeenOnlyAtASweepsEnd_WhenTheClimbIsJudged_ThenTheTransitionStillStarts) {
+  // A 2.6 m pile on the berm near y = 40, within d_view + 1 m of the vehicle only at the end of the
+  // sweep below z_t. Judged on that one scan the berm was 14.6 m, z_t 22.25 m, and the climb to
+  // the row at 22 m fell short of it: no transition, and the row joined the crest to the upper
+  // face. The berm's height is the mean over the sweep.
+  const test::Scene bench = test::join(test::two_bench_faces(), test::plane_z(14.6F, 20.6F, 21.4F, 38.0F, 41.0F, 0.2F));
+  const MissionRoute r = route({Vector3d(20, 0, 6), Vector3d(20, 40, 6), Vector3d(28, 40, 22), Vector3d(28, 0, 22)});
+  const test::Flight f = fly_defaults(bench, r, ViewPose{Vector3d(0, -10, 6), 0.0}, 1200);
+  ASSERT_EQ(f.final_state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  // Transition sweeps stand between the crest-held standoff (x 1.2) and the upper face's (x 8).
+  std::vector<double> standoffs_x;
+  for (std::size_t k = 0; k + 1 < f.path.size() && f.path[k + 1].p_map_m.x() < 7.9; ++k) {
+    const ViewPose& a = f.path[k];
+    const ViewPose& b = f.path[k + 1];
+    const bool sweep_step =
+        f.outputs[k].state == MissionState::kInspect && std::abs(b.p_map_m.y() - a.p_map_m.y()) >= 1.0;
+    if (sweep_step && b.p_map_m.x() > 2.5 &&
+        (standoffs_x.empty() || std::abs(b.p_map_m.x() - standoffs_x.back()) > 1.0)) {
+      standoffs_x.push_back(b.p_map_m.x());
+    }
+  }
+  EXPECT_GE(standoffs_x.size(), 2U);
+}
+
 // The nearest point of `s` inside a level camera's frustum at `pose` (the default 69.4 x 45 deg),
 // brute force: the viewing distance the simulator scores (DESIGN 7.1).
 double nearest_in_image_m(const test::Scene& s, const ViewPose& pose) {

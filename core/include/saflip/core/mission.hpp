@@ -50,13 +50,14 @@
 // 20 m from it, however close the sweeps are in height. Only at z_t = berm + d_view sin(beta/2)
 // does every position in between see the berm at the bottom of its image at d_view. So when a
 // climb between sweeps would reach z_t of a berm seen (a floor within d_view + 1 m, above the
-// route's lowest landmark), or the sweep just flown was at z_t, the mission climbs to z_t, then
-// flies an even number of transition sweeps there with the crest and its face cut from the
-// surface of interest: the first holds the upper face where the sweep below stood, each next one
-// a constant ratio (at least 0.9) nearer, and the sweep above the last holds d_view; then the
-// climb goes on. z_t is measured on the scan (cut_clear_height_m: the lowest height from which
-// the berm is no nearer than d_view in the image), no lower than the floor seen gives it, and so
-// is each transition view pose's height, within half a vertical step of z_t.
+// route's lowest landmark, its height the mean over the sweep just flown), or the sweep just
+// flown was at z_t, the mission climbs to z_t, then flies an even number of transition sweeps
+// there with the crest and its face cut from the surface of interest: the first holds the upper
+// face where the sweep below stood, each next one a constant ratio (at least 0.9) nearer, and the
+// sweep above the last holds d_view; then the climb goes on. Each transition view pose flies at
+// the height measured on the scan there (cut_clear_height_m over every point below it: the lowest
+// height from which the berm is no nearer than d_view in the image), within half a vertical step
+// of z_t.
 // planner.rule: paper does not sweep (it flies to W_t as the paper's rule does).
 //
 // Landmark progress is judged at the vehicle's position each cycle (the first step's frame); the
@@ -251,6 +252,10 @@ class Mission {
   };
   Transition transition_{};
   double berm_top_z_m_ = std::numeric_limits<double>::quiet_NaN();  // a floor seen within d_view + 1 m
+  static constexpr std::uint32_t kNoSweep = 0xFFFFFFFFU;
+  std::uint32_t berm_sweep_ = kNoSweep;  // the sweep target berm_top_z_m_ is the mean over
+  double berm_sum_m_ = 0.0;
+  std::uint32_t berm_count_ = 0;
   double last_transition_z_m_ = -std::numeric_limits<double>::infinity();
   double cut_applied_z_m_ = std::numeric_limits<double>::quiet_NaN();
   const ScanPoints* scan_points_ = nullptr;
