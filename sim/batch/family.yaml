@@ -82,6 +82,9 @@ scenarios:
   - name: building_corner
     description: "the shipped external 90 deg building corner, one row at 10 m"
     mission: ../missions/building_corner.yaml
+  - name: building_internal_corner
+    description: "the shipped internal 90 deg corner of an L-shaped building (a mesh site model), one row at 10 m"
+    mission: ../missions/building_internal_corner.yaml
   - name: building_8m
     description: "a building face flown 8 m above flat ground, two rows (8 m and 16 m), round the external corner"
     mission: ../missions/building_corner.yaml
