@@ -5,8 +5,10 @@
 // the image is at d_view only if the berm's nearest point in view is no nearer than d_view. The
 // berm's height from the floor points seen before the transition is the rounded crest edge's, up
 // to a metre low, and the image bottom then met the berm 18 m away. This measures the constraint
-// itself on the scan, from the height the image's frustum depends on only through the camera's
-// position in plan.
+// itself on the scan: which points a level camera's image holds, and how far they are, depend on
+// its height only through each point's drop below it, so one pass gives the lowest height. The
+// mission passes the view pose's own height as the cut: the faces it holds at d_view or farther
+// never bind, so what binds is the berm.
 
 #include <Eigen/Core>
 #include <span>

@@ -165,10 +165,10 @@ class Mission {
   /// set_surface_cut_applied before update(). O(1).
   [[nodiscard]] double surface_cut_z_m() const;
   void set_surface_cut_applied(double cut_z_m) { cut_applied_z_m_ = cut_z_m; }
-  /// The scan of the next update() (nullptr: none), valid for that update only. A crest
-  /// transition measures on it the lowest height from which the berm (the scan under the cut)
-  /// stays out of the image's near range: z_t when it starts, and each transition view pose's
-  /// height, within half a vertical step of z_t. O(1).
+  /// The scan of the next update() (nullptr: none), valid for that update only. In a crest
+  /// transition's sweeps each view pose flies at the lowest height from which the scan below it
+  /// (the berm) stays out of the image's near range there, within half a vertical step of z_t.
+  /// O(1).
   void set_scan_points(const ScanPoints* points) { scan_points_ = points; }
 
   /// One planning cycle. `surface`: the surface of interest; `all_points`: every point of the
