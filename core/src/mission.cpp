@@ -502,10 +502,6 @@ double Mission::surface_cut_z_m() const {
   return transition_.active && transition_.phase > 0 ? transition_.cut_z_m : std::numeric_limits<double>::quiet_NaN();
 }
 
-double Mission::transition_band_m() const {
-  return 0.5 * vertical_step_m(params_.view, params_.view.d_view_m);
-}
-
 void Mission::maybe_start_transition(const MissionInput& in) {
   // rise_steps_ is 0 under the paper's rule (no sweeps), so it never starts a transition.
   if (transition_.active || rise_steps_ == 0 || sweep_target_ % 2 != 0 || !std::isfinite(berm_top_z_m_)) {
@@ -552,7 +548,7 @@ void Mission::fly_transition_height(ViewStep& step, const SignRule& rule) {
   if (!std::isfinite(z_m)) {
     return;  // nothing below near the image: the height it has
   }
-  const double band_m = transition_band_m();
+  const double band_m = 0.5 * vertical_step_m(params_.view, params_.view.d_view_m);
   transition_.sweep_z_m = std::clamp(z_m, transition_.z_m - band_m, transition_.z_m + band_m);
   step.ref.p_map_m.z() = std::max(transition_.sweep_z_m, rule.min_z_m);
 }

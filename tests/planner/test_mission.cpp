@@ -308,6 +308,24 @@ TEST(Mission, GivenRowsOnTwoBenchFaces_WhenSweepingOverTheCrest_ThenTransitionSw
   }
   // Each transition sweep is a sweep of its own (a sweep event), so overlap pairs them.
   EXPECT_GE(test::count_events(f, EventReason::kHorizontalSweep, MissionState::kInspect), 7);
+  // The first transition sweep holds the upper face where the sweep below stood: two sweeps (runs
+  // of steps along y one way) at the crest-held standoff, below the upper face's.
+  int crest_held_sweeps = 0;
+  int last_dir = 0;
+  for (std::size_t k = 0; k + 1 < f.path.size() && f.path[k + 1].p_map_m.x() < 7.9; ++k) {
+    const ViewPose& a = f.path[k];
+    const ViewPose& b = f.path[k + 1];
+    const double dy = b.p_map_m.y() - a.p_map_m.y();
+    if (f.outputs[k].state != MissionState::kInspect || std::abs(dy) < 1.0 || b.p_map_m.z() < 17.0) {
+      continue;
+    }
+    const int dir = dy > 0.0 ? 1 : -1;
+    if (dir != last_dir && std::abs(b.p_map_m.x() - crest_held_x) < 0.5) {
+      ++crest_held_sweeps;
+    }
+    last_dir = dir;
+  }
+  EXPECT_EQ(crest_held_sweeps, 2);
 }
 
 TEST(Mission, GivenAPileOnTheBermSeenOnlyAtASweepsEnd_WhenTheClimbIsJudged_ThenTheTransitionStillStarts) {

@@ -221,7 +221,6 @@ class Mission {
   [[nodiscard]] bool plan_far_transit(const MissionInput& in, const NearestSource& surface);
   void maybe_start_transition(const MissionInput& in);
   void fly_transition_height(ViewStep& step, const SignRule& rule);
-  [[nodiscard]] double transition_band_m() const;
   [[nodiscard]] Eigen::Vector3d target() const;
   void emit(EventReason reason, std::int64_t t_ns);
 
