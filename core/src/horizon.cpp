@@ -12,6 +12,7 @@ StepStatus plan_steps(const NearestSource& surface, ViewPose from, const Eigen::
                       const ViewParams& params, Horizon& out) {
   if (out.size > 0) {
     rule = rule.after(out.steps[out.size - 1].decision.signs);
+    rule.turn_direction = out.steps[out.size - 1].turn_sign;
   }
   const std::uint32_t n = std::min(params.horizon, kMaxHorizon);
   for (std::uint32_t k = out.size; k < n; ++k) {
@@ -23,6 +24,7 @@ StepStatus plan_steps(const NearestSource& surface, ViewPose from, const Eigen::
     }
     ++out.size;
     rule = rule.after(step.decision.signs);
+    rule.turn_direction = step.turn_sign;
     from = step.ref;
     prev_nu_y = &step.frame.nu_y;
   }

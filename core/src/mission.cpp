@@ -111,6 +111,7 @@ void Mission::reset() {
   sweep_ = Sweep::kNone;
   directions_ = Signs{0, 0};
   sweep_h_ = 0;
+  turn_direction_ = 0;
   rise_steps_ = 0;
   sweep_targets_ = 0;
   sweep_target_ = 0;
@@ -352,6 +353,7 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
   rule.h_direction = directions_.h;
   rule.v_direction = directions_.v;
   rule.sweep_h = sweep_h_;
+  rule.turn_direction = turn_direction_;
   rule.paper = params_.view.rule == StepRule::kPaper;
   // In a crest transition's sweeps the cut surface's clear height (fly_transition_height) keeps
   // the berm out of the image's near range, exactly: the floor bound, held from the berm seen
@@ -364,6 +366,7 @@ SignRule Mission::rule_toward(const Eigen::Vector3d& target_map_m) const {
 void Mission::publish_horizon(std::int64_t t_ns) {
   const Signs& taken = horizon_.steps[0].decision.signs;
   note_sweep(taken, t_ns);
+  turn_direction_ = horizon_.steps[0].turn_sign;
   if (state_ == MissionState::kInspect && taken.h != 0) {
     lean_sum_ += horizon_.steps[0].frame.nu_x.z();
     ++lean_count_;

@@ -90,7 +90,7 @@ ParamsCheck check(const PlannerParams& p) {
       !(v.vfov_rad / 2.0 + f.margin_rad < pi / 2.0) || !(f.range_min_m >= 0.0) || !(f.range_min_m < f.range_max_m) ||
       !std::isfinite(f.range_max_m) || !(f.ground_band_m >= 0.0) || !std::isfinite(f.ground_band_m) ||
       !(f.floor_slope_max_rad >= 0.0 && f.floor_slope_max_rad < pi / 2.0) || !(f.floor_min_below_m >= 0.0) ||
-      !std::isfinite(f.floor_min_below_m)) {
+      !std::isfinite(f.floor_min_below_m) || !(f.ahead_rad >= 0.0 && f.ahead_rad <= pi / 2.0)) {
     return ParamsCheck::kBadFilter;
   }
   const MissionParams& m = p.mission;
@@ -114,7 +114,7 @@ const char* to_string(ParamsCheck c) {
       return "horizon N must lie in 1..64";
     case ParamsCheck::kBadFilter:
       return "filter: margin >= 0, half-angles + margin < 90 deg, 0 <= range_min < range_max, ground band >= 0, floor "
-             "slope in [0, 90) deg, floor depth >= 0";
+             "slope in [0, 90) deg, floor depth >= 0, ahead in [0, 90] deg";
     case ParamsCheck::kBadMission:
       return "mission: locality radius >= 0, return tolerance > 0";
     case ParamsCheck::kBadSafety:

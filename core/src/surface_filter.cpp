@@ -17,10 +17,13 @@ struct BlockConstants {
   // The filter runs in the sensor frame: distances and angles do not change under a rigid
   // transform, so the vehicle position, the camera heading and `up` are moved into the sensor
   // frame once per scan instead of moving every point into map. Only kept points are transformed.
-  float x[3]{};                // vehicle position, sensor frame
-  float h[3]{};                // horizontal camera heading, sensor frame
-  float up[3]{};               // map up, sensor frame
-  float floor_below_m = 0.0F;  // FloorTest::below_m: kept points lower than this may be floor
+  float x[3]{};                 // vehicle position, sensor frame
+  float h[3]{};                 // heading of the (widened) cone's axis, sensor frame
+  float hn[3]{};                // the camera's own heading, sensor frame
+  float narrow_cos2_h = 0.0F;   // cos^2 of the camera's own horizontal half-angle + margin
+  float ahead_lowest_m = 0.0F;  // lowest r.z kept outside the camera's own cone (-inf: no widening)
+  float up[3]{};                // map up, sensor frame
+  float floor_below_m = 0.0F;   // FloorTest::below_m: kept points lower than this may be floor
   SurfaceFilter f;
 };
 
@@ -59,8 +62,11 @@ inline bool keep_point(float sx, float sy, float sz, const BlockConstants& k, bo
   const float up = rx * k.up[0] + ry * k.up[1] + rz * k.up[2];
   const float rxy2 = r2 - up * up;
   const float along = rx * k.h[0] + ry * k.h[1] + rz * k.h[2];
+  const float along_n = rx * k.hn[0] + ry * k.hn[1] + rz * k.hn[2];
+  const bool in_view = (along_n > 0.0F) & (along_n * along_n >= k.narrow_cos2_h * rxy2);
   const bool in_cone = (along > 0.0F) & (along * along >= f.cos2_h * rxy2) & (up * up <= f.tan2_v * rxy2) &
-                       (r2 >= f.range_min2) & (r2 <= f.range_max2) & (up >= f.ground_floor_m);
+                       (in_view | (up >= k.ahead_lowest_m)) & (r2 >= f.range_min2) & (r2 <= f.range_max2) &
+                       (up >= f.ground_floor_m);
   return finite & (f.keep_all | in_cone);
 }
 
@@ -95,6 +101,9 @@ BlockMasks filter_block(const float* xyz, std::uint32_t n, const BlockConstants&
   const __m128 kx = _mm_set1_ps(k.x[0]), ky = _mm_set1_ps(k.x[1]), kz = _mm_set1_ps(k.x[2]);
   const __m128 ux = _mm_set1_ps(k.up[0]), uy = _mm_set1_ps(k.up[1]), uz = _mm_set1_ps(k.up[2]);
   const __m128 hx = _mm_set1_ps(k.h[0]), hy = _mm_set1_ps(k.h[1]), hz = _mm_set1_ps(k.h[2]);
+  const __m128 hnx = _mm_set1_ps(k.hn[0]), hny = _mm_set1_ps(k.hn[1]), hnz = _mm_set1_ps(k.hn[2]);
+  const __m128 narrow_cos2_h = _mm_set1_ps(k.narrow_cos2_h);
+  const __m128 ahead_lowest = _mm_set1_ps(k.ahead_lowest_m);
   const __m128 cos2_h = _mm_set1_ps(f.cos2_h), tan2_v = _mm_set1_ps(f.tan2_v);
   const __m128 range_min2 = _mm_set1_ps(f.range_min2), range_max2 = _mm_set1_ps(f.range_max2);
   const __m128 ground = _mm_set1_ps(f.ground_floor_m);
@@ -142,6 +151,12 @@ BlockMasks filter_block(const float* xyz, std::uint32_t n, const BlockConstants&
     in_cone = _mm_and_ps(in_cone, _mm_cmpge_ps(r2, range_min2));
     in_cone = _mm_and_ps(in_cone, _mm_cmple_ps(r2, range_max2));
     in_cone = _mm_and_ps(in_cone, _mm_cmpge_ps(up, ground));
+    // Outside the camera's own cone (the cone widened ahead) only what is not far below: a face
+    // ahead, not the crest and berm of the bench below.
+    const __m128 along_n = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, hnx), _mm_mul_ps(ry, hny)), _mm_mul_ps(rz, hnz));
+    const __m128 in_view = _mm_and_ps(_mm_cmpgt_ps(along_n, _mm_setzero_ps()),
+                                      _mm_cmpge_ps(_mm_mul_ps(along_n, along_n), _mm_mul_ps(narrow_cos2_h, rxy2)));
+    in_cone = _mm_and_ps(in_cone, _mm_or_ps(in_view, _mm_cmpge_ps(up, ahead_lowest)));
     const __m128 kept = _mm_and_ps(fin, in_cone);
     // is_floor's height is Eigen's dot, r_x u_x + (r_y u_y + r_z u_z): the same products, summed
     // in that order, give the same float and so the same verdict.
@@ -285,7 +300,7 @@ bool ScanProcessor::init(std::uint32_t max_points) {
 
 bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std::uint32_t rings, std::uint32_t columns,
                             const Transform& T_map_sensor, const ViewPose& vehicle, const ViewParams& view,
-                            const FilterParams& filter) {
+                            const FilterParams& filter, int travel_side) {
   const std::uint64_t n = static_cast<std::uint64_t>(rings) * columns;
   const bool pose_finite = T_map_sensor.matrix().allFinite() && vehicle.p_map_m.allFinite() &&
                            std::isfinite(vehicle.yaw_rad) && std::isfinite(view.camera_yaw_rad);
@@ -304,17 +319,32 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
   const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
   const Eigen::Vector3f t = T_map_sensor.translation().cast<float>();
   const double heading = vehicle.yaw_rad + view.camera_yaw_rad;
-  const Eigen::Vector3f h_map(static_cast<float>(std::cos(heading)), static_cast<float>(std::sin(heading)), 0.0F);
+  BlockConstants k;
+  k.f = SurfaceFilter::from(filter, view);
+  // The cone widened on the travel side is a symmetric cone about a turned heading.
+  const double half_h = view.hfov_rad / 2.0 + filter.margin_rad;
+  const double ahead =
+      travel_side != 0 && filter.mode == FilterMode::kCone ? std::max(half_h, filter.ahead_rad) : half_h;
+  const double turn = 0.5 * (ahead - half_h) * (travel_side > 0 ? 1.0 : -1.0);
+  const double wide_half = 0.5 * (ahead + half_h);
+  const float narrow_cos2_h = k.f.cos2_h;
+  k.narrow_cos2_h = narrow_cos2_h;
+  k.ahead_lowest_m =
+      ahead > half_h ? static_cast<float>(-filter.floor_min_below_m) : -std::numeric_limits<float>::infinity();
+  k.f.cos2_h = static_cast<float>(std::cos(wide_half) * std::cos(wide_half));
+  const Eigen::Vector3f h_map(static_cast<float>(std::cos(heading + turn)),
+                              static_cast<float>(std::sin(heading + turn)), 0.0F);
+  const Eigen::Vector3f hn_map(static_cast<float>(std::cos(heading)), static_cast<float>(std::sin(heading)), 0.0F);
   const Eigen::Vector3f x_sensor = R.transpose() * (vehicle.p_map_m.cast<float>() - t);
   const Eigen::Vector3f h_sensor = R.transpose() * h_map;
+  const Eigen::Vector3f hn_sensor = R.transpose() * hn_map;
   const Eigen::Vector3f up_sensor = R.transpose() * Eigen::Vector3f::UnitZ();
-  BlockConstants k;
   for (int i = 0; i < 3; ++i) {
     k.x[i] = x_sensor(i);
     k.h[i] = h_sensor(i);
+    k.hn[i] = hn_sensor(i);
     k.up[i] = up_sensor(i);
   }
-  k.f = SurfaceFilter::from(filter, view);
 
   FloorTest floor;
   floor.on = filter.mode == FilterMode::kCone && filter.floor_slope_max_rad > 0.0;
@@ -364,8 +394,12 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
           if (is_floor(src, rings, r0 + i, floor)) {
             keep &= ~(std::uint64_t{1} << i);
             ++floor_points;
-            const float r2 = (src[r0 + i] - x_sensor).squaredNorm();
-            if (r2 < view_floor_r2) {
+            const Eigen::Vector3f r = src[r0 + i] - x_sensor;
+            const float r2 = r.squaredNorm();
+            const float along = r.dot(hn_sensor);
+            const float rise = r.dot(up_sensor);
+            const bool in_view = along > 0.0F && along * along >= narrow_cos2_h * (r2 - rise * rise);
+            if (in_view && r2 < view_floor_r2) {
               const float z = (R * src[r0 + i] + t).z();
               view_floor_top_z = std::max(view_floor_top_z, z);
               if (r2 < near_floor_r2) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "saflip/core/frames.hpp"
 
@@ -43,6 +44,12 @@ Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& nu_x, const Eigen::Vector
 // sin(50 deg): the flattest face whose level distance sets the horizontal step (view_step).
 constexpr double kMinLevelOfNuX = 0.766;
 
+// cos 45 deg: the widest angle between a span probe's way to its nearest point and the way to the
+// nearest point from x at which the probe still sees the same face (span_normal).
+constexpr double kMinProbeCos = 0.7071;
+// cos 25 deg: a probe's way to its nearest point at most this steep still looks level.
+constexpr double kMinProbeLevel = 0.9;
+
 // Shortest chord, as a fraction of the span, whose direction span_normal trusts.
 constexpr double kMinChordOfSpan = 0.25;
 
@@ -61,6 +68,21 @@ Eigen::Vector2d span_normal(const NearestSource& surface, const Eigen::Vector3d&
   Eigen::Vector3d p_left;
   Eigen::Vector3d p_right;
   if (!nearest_point(surface, x + offset, p_left) || !nearest_point(surface, x - offset, p_right)) {
+    return direct;
+  }
+  // A probe must find the face in view, not a face across an internal corner: that one lies
+  // square to it, and the chord to it turned the camera toward the corner a span early.
+  const double min_cos = kMinProbeCos * direct.norm();
+  const Eigen::Vector3d to_left = p_left - (x + offset);
+  const Eigen::Vector3d to_right = p_right - (x - offset);
+  const Eigen::Vector2d left_xy(to_left.x(), to_left.y());
+  const Eigen::Vector2d right_xy(to_right.x(), to_right.y());
+  // Only a probe that looks mostly level says which face it found: one whose nearest point lies
+  // steeply below (a crest, a berm) has no horizontal direction to speak of.
+  auto across_corner = [&](const Eigen::Vector2d& xy, const Eigen::Vector3d& v) {
+    return xy.norm() >= kMinProbeLevel * v.norm() && !(xy.dot(direct) >= min_cos * xy.norm());
+  };
+  if (across_corner(left_xy, to_left) || across_corner(right_xy, to_right)) {
     return direct;
   }
   const Eigen::Vector2d chord(p_left.x() - p_right.x(), p_left.y() - p_right.y());
@@ -102,6 +124,47 @@ void hold_sweep_height(const Eigen::Vector3d& nu_face, double z_m, double max_m,
 // the target is below it (no step goes lower, so the landmark is reached there).
 double aimed_z_m(const SignRule& rule) {
   return std::max(rule.target_map_m.z(), rule.min_z_m);
+}
+
+// How far a view step may move the point the camera aims at, d_view ahead of it, in horizontal
+// steps: a straight face moves it one step; this leaves room for a concave face (radius >= 3
+// d_view) and a rough face's jitter, and keeps consecutive images overlapping by about
+// gamma_H - 0.1 where the face turns under the camera.
+constexpr double kMaxAimShiftSteps = 1.5;
+constexpr double kTurnAimShiftSteps = 0.75;
+constexpr double kMinStepFraction = 0.25;
+// A turn back by less than this (1 deg) is the face's jitter, not a turn.
+constexpr double kTurnBackTolerance_rad = 0.01745;
+
+Eigen::Vector2d aim_point(const Eigen::Vector3d& p, double camera_yaw_rad, double d_m) {
+  return {p.x() + d_m * std::cos(camera_yaw_rad), p.y() + d_m * std::sin(camera_yaw_rad)};
+}
+
+// How far the aim of a camera at p, heading `camera_yaw_rad`, lies across the image from `aim0`,
+// the aim of the camera heading `cam0_rad` (square to that heading: moving toward the face only
+// scales the image).
+double aim_across_m(const Eigen::Vector3d& p, double camera_yaw_rad, double d_m, const Eigen::Vector2d& aim0,
+                    double cam0_rad) {
+  const Eigen::Vector2d left(-std::sin(cam0_rad), std::cos(cam0_rad));
+  return std::abs(left.dot(aim_point(p, camera_yaw_rad, d_m) - aim0));
+}
+
+// The camera yaw between `from_rad` and `to_rad` (the short way) nearest to `to_rad` at which the
+// aim from p stays within `max_m` across the image of `aim0` (bisection; it grows with the turn
+// up to 90 deg, as far as any one step turns).
+double limit_yaw(const Eigen::Vector3d& p, double from_rad, double to_rad, double d_m, const Eigen::Vector2d& aim0,
+                 double max_m) {
+  if (!(aim_across_m(p, to_rad, d_m, aim0, from_rad) > max_m)) {
+    return to_rad;
+  }
+  const double turn = wrap_pi(to_rad - from_rad);
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < 20; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (aim_across_m(p, from_rad + mid * turn, d_m, aim0, from_rad) > max_m ? hi : lo) = mid;
+  }
+  return from_rad + lo * turn;
 }
 
 }  // namespace
@@ -229,6 +292,50 @@ SignDecision decide_signs(const SignRule& rule, const Eigen::Vector3d& x_map_m, 
   return out;
 }
 
+namespace {
+
+// Steps 4-5 for the signs `signs`: x_ref, the distance at the reference and the yaw, into `step`
+// (whose frame and step lengths are set).
+void place_ref(const NearestSource& surface, const ViewPose& start, const Signs& signs, double h_fraction,
+               const SignRule& rule, const ViewParams& params, ViewStep& step) {
+  const bool paper = params.rule == StepRule::kPaper;
+  const double face_span_m = paper ? 0.0 : params.face_span_m;
+  const SurfaceFrame& f = step.frame;
+  const double s_h = h_fraction * static_cast<double>(signs.h);
+  const auto s_v = static_cast<double>(signs.v);
+  step.ref.p_map_m = start.p_map_m + f.nu_x * step.d_insp_m + s_h * f.nu_y * step.d_hov_m + s_v * f.nu_z * step.d_vov_m;
+  if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {
+    step.ref.p_map_m.z() = rule.min_z_m;
+  }
+
+  // Step 5: yaw toward the surface as seen from x_ref, not from x (the original code's shortcut).
+  step.ref.yaw_rad = start.yaw_rad;
+  step.yaw_kept = true;
+  Eigen::Vector3d p_ref;
+  if (nearest_point(surface, step.ref.p_map_m, p_ref)) {
+    step.p_nn_ref_map_m = p_ref;
+    const Eigen::Vector3d v = p_ref - step.ref.p_map_m;
+    const double n = v.norm();
+    step.d_ref_m = n;
+    if (params.distance_at_ref && !paper && n > kMinSurfaceDistance_m) {
+      step.ref.p_map_m = p_ref - v * (params.d_view_m / n);
+      if (rule.kind == SignRule::Kind::kTowardTarget && signs.v == 0 && signs.h != 0) {
+        hold_sweep_height(v / n, aimed_z_m(rule), 0.5 * step.d_vov_m, step.ref.p_map_m);
+      }
+    }
+    if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {
+      step.ref.p_map_m.z() = rule.min_z_m;
+    }
+    if (n > kMinSurfaceDistance_m && std::hypot(v.x(), v.y()) >= kDegenerateCross * n) {
+      const Eigen::Vector2d toward = span_normal(surface, step.ref.p_map_m, v, face_span_m);
+      step.ref.yaw_rad = wrap_pi(std::atan2(toward.y(), toward.x()) - params.camera_yaw_rad);
+      step.yaw_kept = false;
+    }
+  }
+}
+
+}  // namespace
+
 ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Eigen::Vector3d* prev_nu_y,
                    const SignRule& rule, const ViewParams& params) {
   ViewStep step;
@@ -263,35 +370,73 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
   step.d_vov_m = vertical_step_m(params, f.d_m);
   step.d_insp_m = f.d_m - params.d_view_m;
   step.decision = decide_signs(rule, start.p_map_m, f, step.d_hov_m, step.d_vov_m);
-  const auto s_h = static_cast<double>(step.decision.signs.h);
-  const auto s_v = static_cast<double>(step.decision.signs.v);
-  step.ref.p_map_m = start.p_map_m + f.nu_x * step.d_insp_m + s_h * f.nu_y * step.d_hov_m + s_v * f.nu_z * step.d_vov_m;
-  if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {
-    step.ref.p_map_m.z() = rule.min_z_m;
-  }
-
-  // Step 5: yaw toward the surface as seen from x_ref, not from x (the original code's shortcut).
-  step.ref.yaw_rad = start.yaw_rad;
-  step.yaw_kept = true;
-  Eigen::Vector3d p_ref;
-  if (nearest_point(surface, step.ref.p_map_m, p_ref)) {
-    step.p_nn_ref_map_m = p_ref;
-    const Eigen::Vector3d v = p_ref - step.ref.p_map_m;
-    const double n = v.norm();
-    step.d_ref_m = n;
-    if (params.distance_at_ref && !paper && n > kMinSurfaceDistance_m) {
-      step.ref.p_map_m = p_ref - v * (params.d_view_m / n);
-      if (rule.kind == SignRule::Kind::kTowardTarget && step.decision.signs.v == 0 && step.decision.signs.h != 0) {
-        hold_sweep_height(v / n, aimed_z_m(rule), 0.5 * step.d_vov_m, step.ref.p_map_m);
+  place_ref(surface, start, step.decision.signs, 1.0, rule, params, step);
+  if (!paper && params.limit_image_shift && step.decision.signs.h != 0 && !step.yaw_kept) {
+    // Where the face turns under the camera faster than a step can follow (an internal corner,
+    // the face ahead met square), the step goes as far as it can without turning more, and where
+    // that is nowhere it turns in place toward the heading the whole step would take, by at most
+    // kTurnAimShiftSteps: translating and turning together moved the aim three steps at once, and
+    // the images across the corner overlapped by 0.35.
+    const double cam0 = start.yaw_rad + params.camera_yaw_rad;
+    const Eigen::Vector2d aim0 = aim_point(start.p_map_m, cam0, params.d_view_m);
+    const double max_m = kMaxAimShiftSteps * step.d_hov_m;
+    // Turning in place, a step that turns back does not fit either (SignRule::turn_direction).
+    auto fits = [&](const ViewStep& s) {
+      if (s.yaw_kept) {
+        return true;
       }
-    }
-    if (!paper && step.ref.p_map_m.z() < rule.min_z_m) {
-      step.ref.p_map_m.z() = rule.min_z_m;
-    }
-    if (n > kMinSurfaceDistance_m && std::hypot(v.x(), v.y()) >= kDegenerateCross * n) {
-      const Eigen::Vector2d toward = span_normal(surface, step.ref.p_map_m, v, face_span_m);
-      step.ref.yaw_rad = wrap_pi(std::atan2(toward.y(), toward.x()) - params.camera_yaw_rad);
-      step.yaw_kept = false;
+      const double cam = s.ref.yaw_rad + params.camera_yaw_rad;
+      const bool turns_back =
+          rule.turn_direction != 0 && rule.turn_direction * wrap_pi(cam - cam0) < -kTurnBackTolerance_rad;
+      return !turns_back && !(aim_across_m(s.ref.p_map_m, cam, params.d_view_m, aim0, cam0) > max_m);
+    };
+    if (!fits(step)) {
+      const double cam_full = step.ref.yaw_rad + params.camera_yaw_rad;
+      ViewStep trial = step;
+      bool found = false;
+      ViewStep best = step;
+      double lo = 0.0;
+      double hi = 1.0;
+      for (int i = 0; i < 4; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        place_ref(surface, start, step.decision.signs, mid, rule, params, trial);
+        if (fits(trial)) {
+          lo = mid;
+          best = trial;
+          found = true;
+        } else {
+          hi = mid;
+        }
+      }
+      if (found && lo >= kMinStepFraction) {
+        step = best;
+        step.shortened = true;
+      } else {
+        place_ref(surface, start, step.decision.signs, 0.0, rule, params, step);
+        step.yaw_kept = false;
+        double toward_rad = cam_full;
+        const double turn_rad = wrap_pi(cam_full - cam0);
+        if (rule.turn_direction != 0 && (turn_rad > 0.0 ? 1 : -1) != rule.turn_direction) {
+          toward_rad = cam0 + rule.turn_direction * (std::numbers::pi / 2.0);
+        }
+        const double cam_rad =
+            limit_yaw(step.ref.p_map_m, cam0, toward_rad, params.d_view_m, aim0, kTurnAimShiftSteps * step.d_hov_m);
+        step.ref.yaw_rad = wrap_pi(cam_rad - params.camera_yaw_rad);
+        const double turned_rad = wrap_pi(cam_rad - cam0);
+        step.turn_sign = turned_rad > 0.0 ? 1 : (turned_rad < 0.0 ? -1 : 0);
+        step.turned_in_place = true;
+      }
+      // A landmark drawn in the corner itself lies d_view or more along both faces from any view
+      // pose that keeps d_view to both: its tangential offsets never fall within a step. Turning
+      // in the corner, the camera that looks straight at it has reached it.
+      if (step.turned_in_place && rule.kind == SignRule::Kind::kTowardTarget && !step.decision.reached) {
+        const double cam = step.ref.yaw_rad + params.camera_yaw_rad;
+        const Eigen::Vector3d to = rule.target_map_m - step.ref.p_map_m;
+        const double along_m = std::cos(cam) * to.x() + std::sin(cam) * to.y();
+        const double across_m = -std::sin(cam) * to.x() + std::cos(cam) * to.y();
+        step.decision.reached = along_m > 0.0 && std::abs(across_m) <= step.d_hov_m / 2.0 &&
+                                std::abs(aimed_z_m(rule) - step.ref.p_map_m.z()) <= step.d_vov_m / 2.0;
+      }
     }
   }
   return step;

@@ -1,9 +1,7 @@
 # An internal 90-degree building corner (an L-shaped building, sim/missions/building_l.obj): the
 # planner sweeps the face y = 30 toward the corner at (30, 30) and then the face x = 30 away from
-# it, one row at 10 m, 20 m from each face. Not flown to the end yet: the horizon, predicted on the
-# surface in the camera's view cone, runs along the first face into the second (outside the cone
-# until the vehicle turns), safety vetoes it for clearance, and the mission holds and goes home
-# after the first landmark.
+# it, one row at 10 m, 20 m from each face: it stops at (50, 50), 20 m from both, and turns there
+# a little at a time (README, "The planner").
 version: 1
 name: building_internal_corner
 world:

@@ -25,6 +25,7 @@ core::ViewParams equations() {
   p.face_span_m = 0.0;
   p.distance_at_ref = false;
   p.hov_at_level_distance = false;
+  p.limit_image_shift = false;
   return p;
 }
 

@@ -456,6 +456,47 @@ TEST(Mission, GivenExternalCorner_WhenTheSecondLandmarkIsOnTheOtherFace_ThenTheV
   }
 }
 
+TEST(Mission, GivenAnInternalCorner_WhenSweepingIntoIt_ThenTheVehicleTurnsAtDViewFromBothFacesAStepAtATime) {
+  // Rock fills x <= 0 and y <= 0: face A y = 0 (x 0..80), face B x = 0 (y 0..80), the corner at
+  // the origin. The route marks the corner itself. Face B lies square to face A, outside the
+  // camera's cone until the vehicle is nearer to it than d_view.
+  const test::Scene corner = test::join(test::plane_y(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F),
+                                        test::plane_x(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F));
+  const PlannerParams p;
+  auto planner = std::make_unique<Planner>();
+  init(*planner, p, route({Vector3d(60, 0, 0), Vector3d(0, 0, 0), Vector3d(0, 60, 0)}), corner);
+  const test::Flight f = test::fly(*planner, corner, ViewPose{Vector3d(60, 20, 0), -90.0 * kDeg}, 300);
+  ASSERT_EQ(f.final_state, MissionState::kDone);
+  EXPECT_EQ(test::count_events(f, EventReason::kSafetyVeto), 0);
+  EXPECT_EQ(test::count_events(f, EventReason::kLandmarkReached), 2);
+  const double d_hov_m = core::horizontal_step_m(p.view, p.view.d_view_m);
+  int turning = 0;
+  double yaw_seen_rad = -90.0 * kDeg;
+  for (std::size_t k = 1; k < f.path.size(); ++k) {
+    if (f.outputs[k - 1].state != MissionState::kInspect) {
+      continue;
+    }
+    const ViewPose& a = f.path[k - 1];
+    const ViewPose& b = f.path[k];
+    // Never nearer to either face than d_view (less the distance the last step holds).
+    EXPECT_GT(b.p_map_m.x(), 19.5) << k;
+    EXPECT_GT(b.p_map_m.y(), 19.5) << k;
+    // Each view pose moves the image by at most a step and a half across: no turn of a step's
+    // translation and the face's 90 deg at once.
+    const double turn_rad = std::abs(core::wrap_pi(b.yaw_rad - a.yaw_rad));
+    const double moved_m = (b.p_map_m - a.p_map_m).norm();
+    EXPECT_LE(moved_m + p.view.d_view_m * std::sin(turn_rad), 1.5 * d_hov_m + 0.05) << k;
+    if (turn_rad > 2.0 * kDeg) {
+      ++turning;  // at the corner, where the vehicle is d_view from both faces
+      EXPECT_LT((b.p_map_m - Vector3d(20, 20, 0)).norm(), 8.0) << k;
+    }
+    yaw_seen_rad = b.yaw_rad;
+  }
+  // -90 -> 180 deg a little at a time: 90 deg turns the image by 20 m, 3.6 steps.
+  EXPECT_GE(turning, 5);
+  EXPECT_NEAR(std::abs(core::wrap_pi(yaw_seen_rad - 180.0 * kDeg)), 0.0, 3.0 * kDeg);
+}
+
 // A wall with a 30 m gap in front of the vehicle; range_max keeps the gap's edges (25 m away)
 // out of the surface of interest.
 test::Scene gap_wall() {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "saflip/core/planner.hpp"
 #include "saflip/test/alloc_guard.hpp"
@@ -87,13 +88,14 @@ TEST(
 struct BenchFlight {
   MissionState state = MissionState::kTransit;
   int cycles = 0;
-  int cut_cycles = 0;  // cycles that planned the next scan cut for a crest transition
+  int cut_cycles = 0;   // cycles that planned the next scan cut for a crest transition
+  int turn_cycles = 0;  // cycles whose first step turned in place (an internal corner)
 };
 
-BenchFlight fly_bench(core::Planner& planner, const test::Scene& bench) {
+BenchFlight fly_bench(core::Planner& planner, const test::Scene& bench,
+                      core::ViewPose vehicle = core::ViewPose{Vector3d(0, -10, 6), 0.0}) {
   BenchFlight f;
   const core::ScanView scan{bench.points, bench.rings, bench.columns, core::Transform::Identity()};
-  core::ViewPose vehicle{Vector3d(0, -10, 6), 0.0};
   planner.mission().reset();
   if (!planner.mission().start(0, vehicle)) {
     f.state = MissionState::kIdle;
@@ -104,6 +106,8 @@ BenchFlight fly_bench(core::Planner& planner, const test::Scene& bench) {
     const core::MissionOutput& out = planner.cycle(scan, core::MissionInput{t, vehicle, core::SensorTimes{t, t, t}});
     f.state = out.state;
     f.cut_cycles += std::isfinite(planner.mission().surface_cut_z_m()) ? 1 : 0;
+    const core::Horizon& h = planner.mission().horizon();
+    f.turn_cycles += h.size > 0 && h.steps[0].turned_in_place ? 1 : 0;
     planner.mission().events().clear();
     if (out.has_reference) {
       vehicle = out.reference;
@@ -128,6 +132,27 @@ TEST(PlannerAlloc, GivenSweepsOverABenchCrest_WhenFlyingTheWholeMission_ThenNoAl
   EXPECT_TRUE(test::no_alloc_no_fault(stats));
   EXPECT_EQ(f.state, MissionState::kDone) << "after " << f.cycles << " cycles";
   EXPECT_GT(f.cut_cycles, 10);  // the transition sweeps flew under the guard
+}
+
+TEST(PlannerAlloc, GivenAnInternalCorner_WhenTurningInPlaceInIt_ThenNoAllocationNoFault) {
+  // Face A y = 0, face B x = 0; the filter's cone reaches ahead, the steps turn in place.
+  const test::Scene corner = test::join(test::plane_y(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F),
+                                        test::plane_x(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.5F));
+  core::MissionRoute route;
+  for (const Vector3d& w : {Vector3d(60, 0, 0), Vector3d(0, 0, 0), Vector3d(0, 60, 0)}) {
+    route.add(w);
+  }
+  auto planner = std::make_unique<core::Planner>();
+  ASSERT_TRUE(
+      planner->init(core::PlannerParams{}, route, static_cast<std::uint32_t>(corner.points.size()), corner.rings));
+  const core::ViewPose start{Vector3d(60, 20, 0), -std::numbers::pi / 2.0};
+  ASSERT_EQ(fly_bench(*planner, corner, start).state, MissionState::kDone);  // warm-up
+  test::AllocGuard guard;
+  const BenchFlight f = fly_bench(*planner, corner, start);
+  const test::AllocStats stats = guard.stop();
+  EXPECT_TRUE(test::no_alloc_no_fault(stats));
+  EXPECT_EQ(f.state, MissionState::kDone) << "after " << f.cycles << " cycles";
+  EXPECT_GE(f.turn_cycles, 5);  // the turn flew under the guard
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "saflip/core/horizon.hpp"
 #include "saflip/core/surface_filter.hpp"
@@ -125,6 +126,64 @@ TEST(SurfaceFilter, GivenPointsAroundTheCone_WhenTesting_ThenOnlyThoseInsideAngl
   EXPECT_FALSE(sf.keep(at(0.5, 0, 0), h));
   EXPECT_FALSE(sf.keep(at(51, 0, 0), h));
   EXPECT_TRUE(sf.keep(at(49, 0, 0), h));
+}
+
+// Columns of a ring 20 m around the vehicle, one per azimuth (degrees, heading 0 = +x, left +).
+test::Scene ring_of_columns(const std::vector<double>& az_deg) {
+  test::Scene s;
+  s.rings = 1;
+  for (const double a : az_deg) {
+    s.points.emplace_back(static_cast<float>(20.0 * std::cos(a * kDeg)), static_cast<float>(20.0 * std::sin(a * kDeg)),
+                          0.0F);
+    ++s.columns;
+  }
+  return s;
+}
+
+TEST(ScanProcessor, GivenATravelSide_WhenProcessing_ThenTheConeReachesAheadToItsBoundOnThatSideOnly) {
+  const std::vector<double> az = {-100, -85, -60, -38, 0, 38, 60, 85, 100, 180};
+  const test::Scene s = ring_of_columns(az);
+  const ViewPose vehicle{Vector3d::Zero(), 0.0};
+  auto kept = [&](int side, const FilterParams& f) {
+    ScanProcessor p;
+    EXPECT_TRUE(p.init(static_cast<std::uint32_t>(s.points.size())));
+    EXPECT_TRUE(p.process(s.points, s.rings, s.columns, core::Transform::Identity(), vehicle, ViewParams{}, f, side));
+    std::vector<double> out;
+    for (std::uint32_t c = 0; c < p.surface_columns(); ++c) {
+      const Eigen::Vector3f q = p.surface_map()[c];
+      out.push_back(std::round(std::atan2(q.y(), q.x()) / kDeg));
+    }
+    return out;
+  };
+  const FilterParams f;  // the camera's cone is +-39.7 deg; ahead_rad 90 deg
+  EXPECT_EQ(kept(0, f), (std::vector<double>{-38, 0, 38}));
+  EXPECT_EQ(kept(1, f), (std::vector<double>{-38, 0, 38, 60, 85}));  // sweeping toward the camera's left
+  EXPECT_EQ(kept(-1, f), (std::vector<double>{-85, -60, -38, 0, 38}));
+  FilterParams off = f;
+  off.ahead_rad = 0.0;
+  EXPECT_EQ(kept(1, off), (std::vector<double>{-38, 0, 38}));
+}
+
+TEST(ScanProcessor, GivenAFloorBesideTheVehicleOnItsTravelSide_WhenProcessing_ThenItIsNotSurfaceNorReportedInTheImage) {
+  // A floor 3 m below, only 60-88 deg to the left, 8-15 m out: inside the cone widened ahead but
+  // more than floor_min_below_m below the vehicle, and outside the camera's own cone.
+  test::Scene s;
+  s.rings = 10;
+  for (double a = 60.0; a <= 88.0; a += 2.0) {
+    for (int r = 0; r < 10; ++r) {
+      const double range = 8.0 + 0.7 * r;
+      s.points.emplace_back(static_cast<float>(range * std::cos(a * kDeg)),
+                            static_cast<float>(range * std::sin(a * kDeg)), -3.0F);
+    }
+    ++s.columns;
+  }
+  ScanProcessor p;
+  ASSERT_TRUE(p.init(static_cast<std::uint32_t>(s.points.size())));
+  ASSERT_TRUE(p.process(s.points, s.rings, s.columns, core::Transform::Identity(), ViewPose{Vector3d::Zero(), 0.0},
+                        ViewParams{}, FilterParams{}, 1));
+  EXPECT_EQ(p.kept_points(), 0U);
+  EXPECT_TRUE(std::isnan(p.near_floor_top_z_m()));
+  EXPECT_TRUE(std::isnan(p.view_floor_top_z_m()));
 }
 
 TEST(ScanProcessor, GivenSensorFramePointsAndATransform_WhenProcessing_ThenKeptPointsAreInMapAndRejectsAreNaN) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "saflip/core/frames.hpp"
 #include "saflip/core/view_step.hpp"
 #include "scene.hpp"
 
@@ -25,6 +26,7 @@ core::ViewParams equations() {
   p.face_span_m = 0.0;
   p.distance_at_ref = false;
   p.hov_at_level_distance = false;
+  p.limit_image_shift = false;
   return p;
 }
 
@@ -171,6 +173,55 @@ TEST(ViewStep, GivenEmptySurface_WhenStepping_ThenStatusIsNoSurfaceAndReferenceI
   const ViewStep step = core::view_step(s.source(), start, nullptr, SignRule::fixed_signs(1, 0), equations());
   EXPECT_EQ(step.status, StepStatus::kNoSurface);
   expect_near(step.ref.p_map_m, start.p_map_m, 0.0);
+}
+
+// An internal corner: face A y = 0 (x 0..80), face B x = 0 (y 0..80), the rock at x <= 0, y <= 0.
+const test::IndexedScene& internal_corner() {
+  static const test::IndexedScene s(test::join(test::plane_y(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.25F),
+                                               test::plane_x(0.0F, 0.0F, 80.0F, -10.0F, 10.0F, 0.25F)));
+  return s;
+}
+
+TEST(ViewStep, GivenAFaceAheadAcrossAnInternalCorner_WhenStepping_ThenTheSpanIgnoresItAndTheYawStaysSquare) {
+  // From (32, 20) facing A, the step toward the corner ends at (26.5, 20): its face-span probe
+  // 10 m on finds face B 16.5 m off, square to A. The chord to it turned the camera toward the
+  // corner a span before the corner.
+  const ViewParams p;
+  const ViewStep s = core::view_step(internal_corner().source(), ViewPose{Vector3d(32, 20, 0), -90.0 * kDeg}, nullptr,
+                                     SignRule::toward(Vector3d(0, 0, 0), 0.0), p);
+  ASSERT_EQ(s.status, StepStatus::kOk);
+  EXPECT_NEAR(s.ref.p_map_m.x(), 32.0 - expected_d_hov(20.0), 0.05);
+  EXPECT_NEAR(s.ref.p_map_m.y(), 20.0, 0.05);
+  EXPECT_NEAR(s.ref.yaw_rad, -90.0 * kDeg, 0.5 * kDeg);
+  EXPECT_FALSE(s.turned_in_place);
+}
+
+TEST(ViewStep, GivenTheVehicleDViewFromBothFacesOfAnInternalCorner_WhenStepping_ThenItTurnsInPlaceByAtMostAStep) {
+  const ViewParams p;
+  const double limit_rad = std::asin(0.75 * expected_d_hov(20.0) / 20.0);
+  // Facing A from (20.3, 20), 20 m from A: the step toward the corner along A ends 20 m from B,
+  // back here, facing B.
+  const Vector3d x(20.3, 20, 0);
+  const ViewStep s = core::view_step(internal_corner().source(), ViewPose{x, -90.0 * kDeg}, nullptr,
+                                     SignRule::toward(Vector3d(0, 0, 0), 0.0), p);
+  ASSERT_EQ(s.status, StepStatus::kOk);
+  EXPECT_TRUE(s.turned_in_place);
+  EXPECT_EQ(s.turn_sign, -1);  // toward B, on the right
+  EXPECT_NEAR((s.ref.p_map_m - x).norm(), 0.0, 0.05);
+  EXPECT_NEAR(core::wrap_pi(s.ref.yaw_rad + 90.0 * kDeg), -limit_rad, 0.5 * kDeg);
+  EXPECT_FALSE(s.decision.reached);  // the corner is 45 deg off the camera's heading
+  // Turning on, the way it began; the corner lies 2.6 deg off the heading it turns to: reached.
+  SignRule rule = SignRule::toward(Vector3d(0, 0, 0), 0.0);
+  rule.turn_direction = -1;
+  const ViewStep on = core::view_step(internal_corner().source(), ViewPose{x, -126.0 * kDeg}, nullptr, rule, p);
+  ASSERT_EQ(on.status, StepStatus::kOk);
+  EXPECT_TRUE(on.turned_in_place);
+  EXPECT_NEAR(core::wrap_pi(on.ref.yaw_rad + 126.0 * kDeg), -limit_rad, 0.5 * kDeg);
+  EXPECT_TRUE(on.decision.reached);
+  // The same turn begun the other way carries on that way.
+  rule.turn_direction = 1;
+  const ViewStep back = core::view_step(internal_corner().source(), ViewPose{x, -126.0 * kDeg}, nullptr, rule, p);
+  EXPECT_EQ(back.turn_sign, 1);
 }
 
 TEST(ViewStep, GivenVehicleOnASurfacePoint_WhenStepping_ThenStatusIsOnSurface) {

@@ -62,10 +62,12 @@ ViewParams random_params(std::mt19937& rng) {
   p.horizon = std::uniform_int_distribution<std::uint32_t>(1, 8)(rng);
   p.camera_yaw_rad = uniform(rng, -kPi, kPi);
   // DESIGN 4.1's step without saflip's refinements (no face span, no distance at the reference,
-  // d_hov at d itself), which reference_step() below restates term by term.
+  // d_hov at d itself, no limit on the image's shift), which reference_step() below restates term
+  // by term.
   p.face_span_m = 0.0;
   p.distance_at_ref = false;
   p.hov_at_level_distance = false;
+  p.limit_image_shift = false;
   return p;
 }
 

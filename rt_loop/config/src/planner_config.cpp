@@ -24,7 +24,7 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
   }
   if (!r.map_keys(n, "planner",
                   {"d_view_m", "hfov_deg", "vfov_deg", "gamma_h", "gamma_v", "horizon", "camera_yaw_deg", "face_span_m",
-                   "distance_at_ref", "hov_at_level_distance", "rule"})) {
+                   "distance_at_ref", "hov_at_level_distance", "limit_image_shift", "rule"})) {
     return false;
   }
   double hfov_deg = core::rad_to_deg(v.hfov_rad);
@@ -42,6 +42,7 @@ bool read_planner(Reader& r, const YAML::Node& root, core::ViewParams& v) {
                   r.number(n, "face_span_m", "planner", Range{0.0, 1e3}, v.face_span_m) &&
                   r.boolean(n, "distance_at_ref", "planner", v.distance_at_ref) &&
                   r.boolean(n, "hov_at_level_distance", "planner", v.hov_at_level_distance) &&
+                  r.boolean(n, "limit_image_shift", "planner", v.limit_image_shift) &&
                   r.choice(n, "rule", "planner", {"saflip", "paper"}, rule);
   v.rule = rule == "paper" ? core::StepRule::kPaper : core::StepRule::kSaflip;
   if (!n["face_span_m"] && n["d_view_m"]) {
@@ -61,12 +62,13 @@ bool read_filter(Reader& r, const YAML::Node& root, core::FilterParams& f) {
   }
   if (!r.map_keys(n, "filter",
                   {"mode", "margin_deg", "range_min_m", "range_max_m", "ground_band_m", "floor_slope_deg",
-                   "floor_min_below_m", "deskew"})) {
+                   "floor_min_below_m", "ahead_deg", "deskew"})) {
     return false;
   }
   std::string mode = f.mode == core::FilterMode::kNone ? "none" : "cone";
   double margin_deg = core::rad_to_deg(f.margin_rad);
   double floor_deg = core::rad_to_deg(f.floor_slope_max_rad);
+  double ahead_deg = core::rad_to_deg(f.ahead_rad);
   const bool ok = r.choice(n, "mode", "filter", {"none", "cone"}, mode) &&
                   r.number(n, "margin_deg", "filter", Range{0.0, 45.0}, margin_deg) &&
                   r.number(n, "range_min_m", "filter", Range{0.0, 1e4}, f.range_min_m) &&
@@ -74,10 +76,12 @@ bool read_filter(Reader& r, const YAML::Node& root, core::FilterParams& f) {
                   r.number(n, "ground_band_m", "filter", Range{0.0, 1e4}, f.ground_band_m) &&
                   r.number(n, "floor_slope_deg", "filter", Range{0.0, 90.0, false, true}, floor_deg) &&
                   r.number(n, "floor_min_below_m", "filter", Range{0.0, 1e3}, f.floor_min_below_m) &&
+                  r.number(n, "ahead_deg", "filter", Range{0.0, 90.0}, ahead_deg) &&
                   r.boolean(n, "deskew", "filter", f.deskew);
   f.floor_slope_max_rad = core::deg_to_rad(floor_deg);
   f.mode = mode == "none" ? core::FilterMode::kNone : core::FilterMode::kCone;
   f.margin_rad = core::deg_to_rad(margin_deg);
+  f.ahead_rad = core::deg_to_rad(ahead_deg);
   if (ok && !(f.range_min_m < f.range_max_m)) {
     return r.fail(n["range_max_m"] ? n["range_max_m"] : n, "filter.range_max_m",
                   "expected greater than filter.range_min_m (" + std::to_string(f.range_min_m) + ")");

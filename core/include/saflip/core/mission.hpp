@@ -214,6 +214,14 @@ class Mission {
   void note_sweep(const Signs& s, std::int64_t t_ns);
   [[nodiscard]] SignRule rule_toward(const Eigen::Vector3d& target_map_m) const;
   void new_target() { directions_ = Signs{0, 0}; }
+
+ public:
+  /// The camera's side the mission sweeps toward: +1 left, -1 right, 0 none yet (ScanProcessor).
+  [[nodiscard]] int travel_side() const {
+    return (state_ == MissionState::kTransit || state_ == MissionState::kInspect) ? sweep_h_ : 0;
+  }
+
+ private:
   void plan_sweeps();
   void update_leg_view();
   [[nodiscard]] double sweep_spacing_m() const;
@@ -264,8 +272,9 @@ class Mission {
   std::uint32_t landmark_ = 0;
   bool return_direct_ = false;
   Sweep sweep_ = Sweep::kNone;
-  Signs directions_{};  // of the last steps taken toward the current target (SignRule::h_direction)
-  int sweep_h_ = 0;     // of the mission's last horizontal step (SignRule::sweep_h)
+  Signs directions_{};      // of the last steps taken toward the current target (SignRule::h_direction)
+  int sweep_h_ = 0;         // of the mission's last horizontal step (SignRule::sweep_h)
+  int turn_direction_ = 0;  // of the last published step's turn in place (SignRule::turn_direction)
   // Intermediate sweeps before W_landmark_: 2 targets per sweep (climb, then sweep), n steps.
   static constexpr std::uint32_t kMaxRiseSteps = 63;
   std::uint32_t rise_steps_ = 0;

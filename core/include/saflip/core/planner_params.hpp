@@ -61,6 +61,10 @@ struct ViewParams {
   // its image meets the face farther than d and is that much wider: on a 55 deg face steps of d_hov
   // at d overlapped 0.86 for gamma_H 0.8.
   bool hov_at_level_distance = true;
+  // A horizontal step moves the image at most 1.5 steps across, translation and turn together:
+  // where the face turns faster (an internal corner) the step is shortened or turns in place
+  // (view_step.hpp). False: the turn is whatever the yaw at x_ref says (DESIGN 4.1).
+  bool limit_image_shift = true;
   StepRule rule = StepRule::kSaflip;
 };
 
@@ -85,6 +89,12 @@ struct FilterParams {
   // are 55-80 deg, floors and berms a few degrees: 30 deg leaves room for 0.5 m roughness on both.
   double floor_slope_max_rad = deg_to_rad(30.0);
   double floor_min_below_m = 1.0;
+  // The cone reaches this far from the heading on the side the vehicle sweeps toward, for points
+  // no more than floor_min_below_m below the vehicle (0 = off: the cone stays symmetric). A face
+  // ahead across an internal corner lies square to the one in view, outside the camera's field
+  // until the vehicle is nearer to it than d_view: seen up to 90 deg it is the nearest surface
+  // exactly where the vehicle must stop and turn (the view step then turns it, view_step.hpp).
+  double ahead_rad = deg_to_rad(90.0);
   // Move every point of a scan to one time with the IMU's rate and the pose's velocity before
   // the scan is processed (core/scan_deskew.hpp; done by the flight cycle, not by the planner).
   // On by default: the IMU is there for it; off gives the raw sweep (a vehicle without an IMU

@@ -14,14 +14,18 @@
 // The filter keeps a point p when, with r = p - x (x the vehicle position) and the camera
 // heading h = yaw + psi_cam (horizontal; roll and pitch are not part of the view reference):
 //   - it lies inside the horizontal cone: angle between h and r's horizontal part <= alpha/2 + margin
-//     (so in front: r.h > 0);
+//     (so in front: r.h > 0) - or, on the side the vehicle sweeps toward (`travel_side`), up to
+//     FilterParams::ahead_rad from h when it is no more than floor_min_below_m below the vehicle:
+//     a face ahead across an internal corner, not the crest and berm of the bench below (those
+//     beside the camera's view moved the face-span yaw and lowered the side overlap on a 55 deg
+//     pit by 0.008 on average);
 //   - inside the vertical cone: elevation atan2(r.z, |r_xy|) within +-(beta/2 + margin);
 //   - range_min <= |r| <= range_max;
 //   - not below the ground band: r.z >= -ground_band_m (when ground_band_m > 0);
 //   - not on a floor: a point more than floor_min_below_m below the vehicle whose column (the
 //     rings a stride below and above it) slopes less than floor_slope_max - ground, bench floors
 //     and berms, told from faces of any angle by the organised scan's local slope.
-//   Of the floor points, the highest one nearer than d_view - kNearFloorMargin_m is kept
+//   Of the floor points inside the camera's own cone, the highest one nearer than d_view - kNearFloorMargin_m is kept
 //   (near_floor_top_z_m), and the highest one nearer than d_view + kNearFloorMargin_m
 //   (view_floor_top_z_m).
 // FilterMode::kNone keeps every finite point (the paper's raw behaviour).
@@ -78,11 +82,12 @@ class ScanProcessor {
 
   /// Transforms and filters one scan. `points_sensor` must have rings * columns points and fit
   /// the capacity; false (buffers emptied) otherwise. `vehicle` gives x and the heading of the
-  /// cone. A non-finite T_map_sensor or vehicle pose refuses the scan (counted) and empties the
-  /// buffers. No allocation; O(points), one pass. Not thread-safe.
+  /// cone; `travel_side` (+1 the camera's left, -1 its right, 0 none) the side the cone reaches
+  /// ahead on (FilterParams::ahead_rad). A non-finite T_map_sensor or vehicle pose refuses the scan
+  /// (counted) and empties the buffers. No allocation; O(points), one pass. Not thread-safe.
   bool process(std::span<const Eigen::Vector3f> points_sensor, std::uint32_t rings, std::uint32_t columns,
                const Transform& T_map_sensor, const ViewPose& vehicle, const ViewParams& view,
-               const FilterParams& filter);
+               const FilterParams& filter, int travel_side = 0);
 
   /// rings() x surface_columns() points.
   [[nodiscard]] std::span<const Eigen::Vector3f> surface_map() const { return {surface_.get(), size_}; }

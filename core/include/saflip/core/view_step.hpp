@@ -17,6 +17,16 @@
 // (ViewParams::hov_at_level_distance): the camera looks level, so on a face leaning back its
 // footprint is that much wider (the paper's rule keeps d).
 //
+// Where the face turns under the camera faster than a step can follow (an internal corner: the
+// face ahead, seen in the filter's cone widened ahead, becomes the nearest), saflip's rule does not
+// translate and turn at once: a horizontal step whose image would move more than 1.5 horizontal
+// steps across (the point d_view ahead of the camera, square to the start's heading) goes only as
+// far as fits (bisection, at least a quarter step), or else turns in place toward the heading the
+// whole step would take by at most 0.75 of a step, and on the way it began (SignRule::
+// turn_direction). Turning in place, a landmark the camera looks straight at (within half a step
+// across) is reached: one drawn in the corner is d_view or more along both faces from every pose
+// d_view from both, so its tangential offsets never fall within a step.
+//
 // The signs s_h, s_v come from a SignRule: fixed (the paper: s_h = s_v = +1; tests), or steering
 // toward a landmark in the face's tangent plane (DESIGN 4.4).
 //
@@ -102,6 +112,12 @@ struct SignRule {
   // side its offset is on flips with every jitter of nu_x: there the sweep carries on the way it
   // came (the simulated building corner stepped back and forth twice before turning without it).
   int sweep_h = 0;
+  // The way the last step turned in place (+1 left, -1 right; 0 = the last step was not a turn in
+  // place). In an internal corner the nearest point flips between the two faces, and in the frame
+  // of each the corner's landmark lies toward the other: turning toward each step's own heading
+  // swung the camera back and forth until the horizon ran into the face ahead. A turn in place
+  // carries on the way it began until a whole step fits again.
+  int turn_direction = 0;
   // The paper's rule (StepRule::kPaper): offsets nu_y.(W - x) and nu_z.(W - x), half-step gates,
   // none of the refinements above (vertical_phase, the depth and the directions are ignored).
   bool paper = false;
@@ -114,8 +130,18 @@ struct SignRule {
   double min_z_m = -std::numeric_limits<double>::infinity();
 
   static SignRule fixed_signs(int s_h, int s_v) {
-    return SignRule{
-        Kind::kFixed, Signs{s_h, s_v}, {}, 0.0, false, 0.0, 0, 0, 0, false, -std::numeric_limits<double>::infinity()};
+    return SignRule{Kind::kFixed,
+                    Signs{s_h, s_v},
+                    {},
+                    0.0,
+                    false,
+                    0.0,
+                    0,
+                    0,
+                    0,
+                    0,
+                    false,
+                    -std::numeric_limits<double>::infinity()};
   }
   static SignRule toward(const Eigen::Vector3d& target_map_m, double locality_radius_m) {
     return SignRule{Kind::kTowardTarget,
@@ -124,6 +150,7 @@ struct SignRule {
                     locality_radius_m,
                     false,
                     0.0,
+                    0,
                     0,
                     0,
                     0,
@@ -180,6 +207,11 @@ struct ViewStep {
   Eigen::Vector3d p_nn_ref_map_m = Eigen::Vector3d::Zero();  // nearest point to x_ref (yaw)
   double d_ref_m = 0.0;   // |p_nn_ref - x_ref| before ViewParams::distance_at_ref moved x_ref
   bool yaw_kept = false;  // nu'_x was vertical: ref yaw = start yaw
+  // The face turned under the camera faster than the horizontal step could follow: the step was
+  // shortened, or it turned in place (turn_sign: +1 left, -1 right; 0 when it did not).
+  bool shortened = false;
+  bool turned_in_place = false;
+  int turn_sign = 0;
 };
 
 /// Step overlap lengths at distance d (step 3).
