@@ -84,12 +84,17 @@ void bm_planner_cycle(benchmark::State& state, std::uint32_t points, std::uint32
   if (!check_full_horizon(state, planner->cycle(scan, input()), horizon)) {
     return;
   }
+  // No reset between cycles: the first one set the sweep's direction, so the filter's cone reaches
+  // ahead as it does in every sweeping cycle (and the vehicle stays put, so every cycle plans the
+  // same horizon).
   for (auto _ : state) {
-    planner->mission().reset();
     planner->mission().events().clear();
-    planner->mission().start(0, kVehicle);
     const saflip::core::MissionOutput& out = planner->cycle(scan, input());
     benchmark::DoNotOptimize(out.reference);
+  }
+  if (planner->mission().travel_side() == 0 || !check_full_horizon(state, planner->cycle(scan, input()), horizon)) {
+    state.SkipWithError("the benchmark did not plan sweeping cycles");
+    return;
   }
   state.counters["points"] = static_cast<double>(points);
   state.counters["N"] = static_cast<double>(horizon);
@@ -166,7 +171,7 @@ void bm_planner_cycle_nanoflann(benchmark::State& state, std::uint32_t points, s
   const saflip::core::SensorFrameSource all(all_sensor, saflip::core::Transform::Identity());
   auto cycle = [&]() -> const saflip::core::MissionOutput& {
     processor.process(s.points, s.cfg.rings, s.cfg.columns, saflip::core::Transform::Identity(), kVehicle, params.view,
-                      params.filter);
+                      params.filter, mission->travel_side());
     compact(processor.surface_map(), surface_pts);
     compact(s.points, all_pts);  // every point, sensor frame (as the planner does)
     surface_tree.buildIndex();
@@ -177,12 +182,14 @@ void bm_planner_cycle_nanoflann(benchmark::State& state, std::uint32_t points, s
   if (!check_full_horizon(state, cycle(), horizon)) {
     return;
   }
-  for (auto _ : state) {
-    mission->reset();
+  for (auto _ : state) {  // as above: no reset, the cone reaching ahead
     mission->events().clear();
-    mission->start(0, kVehicle);
     const saflip::core::MissionOutput& out = cycle();
     benchmark::DoNotOptimize(out.reference);
+  }
+  if (mission->travel_side() == 0 || !check_full_horizon(state, cycle(), horizon)) {
+    state.SkipWithError("the benchmark did not plan sweeping cycles");
+    return;
   }
   state.counters["points"] = static_cast<double>(points);
   state.counters["N"] = static_cast<double>(horizon);
