@@ -41,6 +41,8 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
   EXPECT_DOUBLE_EQ(p.view.face_span_m, 20.0);
   EXPECT_TRUE(p.view.distance_at_ref);
   EXPECT_TRUE(p.view.hov_at_level_distance);
+  EXPECT_TRUE(p.view.limit_image_shift);
+  EXPECT_NEAR(p.filter.ahead_rad, 90 * kDeg, 1e-12);
   EXPECT_EQ(p.view.rule, core::StepRule::kSaflip);
   EXPECT_NEAR(p.filter.floor_slope_max_rad, 30 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.filter.floor_min_below_m, 1.0);
@@ -52,9 +54,9 @@ TEST(PlannerConfig, GivenOnlyAVersion_WhenLoading_ThenThePapersDefaults) {
 TEST(PlannerConfig, GivenEveryKey_WhenLoading_ThenEachValueArrivesInCoreUnits) {
   const std::string text = R"(version: 1
 planner: {d_view_m: 15, hfov_deg: 60, vfov_deg: 40, gamma_h: 0.7, gamma_v: 0.6, horizon: 20, camera_yaw_deg: -90,
-          face_span_m: 12, distance_at_ref: false, hov_at_level_distance: false, rule: paper}
+          face_span_m: 12, distance_at_ref: false, hov_at_level_distance: false, limit_image_shift: false, rule: paper}
 filter: {mode: none, margin_deg: 2, range_min_m: 1, range_max_m: 80, ground_band_m: 8, floor_slope_deg: 25,
-         floor_min_below_m: 2, deskew: false}
+         floor_min_below_m: 2, ahead_deg: 60, deskew: false}
 mission: {locality_radius_m: 1.5, return_tolerance_m: 0.25, on_no_surface: return}
 safety: {clearance_min_m: 4, step_max_m: 12, lidar_max_age_s: 0.25, imu_max_age_s: 0.05, pose_max_age_s: 0.2, hold_timeout_s: 30}
 geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
@@ -71,6 +73,8 @@ geofence: {polygon: [[0, 0], [100, 0], [100, 50]], z_min_m: -20, z_max_m: 60}
   EXPECT_DOUBLE_EQ(p.view.face_span_m, 12.0);
   EXPECT_FALSE(p.view.distance_at_ref);
   EXPECT_FALSE(p.view.hov_at_level_distance);
+  EXPECT_FALSE(p.view.limit_image_shift);
+  EXPECT_NEAR(p.filter.ahead_rad, 60 * kDeg, 1e-12);
   EXPECT_EQ(p.view.rule, core::StepRule::kPaper);
   EXPECT_NEAR(p.filter.floor_slope_max_rad, 25 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(p.filter.floor_min_below_m, 2.0);
@@ -160,6 +164,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"deskew not a boolean",
                 "version: 1\nfilter:\n  deskew: yes\n",
                 {"'filter.deskew'", "expected true or false", "'yes'", ":3:"}},
+        BadCase{"ahead past square",
+                "version: 1\nfilter: {ahead_deg: 120}\n",
+                {"'filter.ahead_deg'", "[0, 90]", "got 120"}},
         BadCase{"range order",
                 "version: 1\nfilter: {range_min_m: 50, range_max_m: 40}\n",
                 {"'filter.range_max_m'", "greater than filter.range_min_m"}},
