@@ -72,6 +72,16 @@ bool check_full_horizon(benchmark::State& state, const saflip::core::MissionOutp
   return true;
 }
 
+// After the timed cycles: they swept (the cone reached ahead) and still planned the full horizon.
+void check_swept(benchmark::State& state, const saflip::core::Mission& mission, const saflip::core::MissionOutput& next,
+                 std::uint32_t n) {
+  if (mission.travel_side() == 0) {
+    state.SkipWithError("the benchmark did not plan sweeping cycles");
+    return;
+  }
+  check_full_horizon(state, next, n);
+}
+
 void bm_planner_cycle(benchmark::State& state, std::uint32_t points, std::uint32_t horizon) {
   const Scan& s = scan_of(points);
   auto planner = std::make_unique<saflip::core::Planner>();
@@ -92,10 +102,7 @@ void bm_planner_cycle(benchmark::State& state, std::uint32_t points, std::uint32
     const saflip::core::MissionOutput& out = planner->cycle(scan, input());
     benchmark::DoNotOptimize(out.reference);
   }
-  if (planner->mission().travel_side() == 0 || !check_full_horizon(state, planner->cycle(scan, input()), horizon)) {
-    state.SkipWithError("the benchmark did not plan sweeping cycles");
-    return;
-  }
+  check_swept(state, planner->mission(), planner->cycle(scan, input()), horizon);
   state.counters["points"] = static_cast<double>(points);
   state.counters["N"] = static_cast<double>(horizon);
 }
@@ -187,10 +194,7 @@ void bm_planner_cycle_nanoflann(benchmark::State& state, std::uint32_t points, s
     const saflip::core::MissionOutput& out = cycle();
     benchmark::DoNotOptimize(out.reference);
   }
-  if (mission->travel_side() == 0 || !check_full_horizon(state, cycle(), horizon)) {
-    state.SkipWithError("the benchmark did not plan sweeping cycles");
-    return;
-  }
+  check_swept(state, *mission, cycle(), horizon);
   state.counters["points"] = static_cast<double>(points);
   state.counters["N"] = static_cast<double>(horizon);
 }

@@ -25,7 +25,7 @@ const MissionOutput& Planner::cycle(const ScanView& scan, const MissionInput& in
     filter.ground_band_m = std::max(0.1, in.vehicle.p_map_m.z() - cut_z_m);
   }
   bool ok = scan_.process(scan.points_sensor, scan.rings, scan.columns, scan.T_map_sensor, in.vehicle, params_.view,
-                          filter, params_.view.rule == StepRule::kPaper ? 0 : mission_.travel_side());
+                          filter, mission_.travel_side());
   mission_.set_surface_cut_applied(cut ? cut_z_m : std::numeric_limits<double>::quiet_NaN());
   // A refused scan leaves both sets empty, and an index refusing a layout is empty too.
   ok = surface_index_.rebuild(scan_.surface_map(), scan_.rings(), scan_.surface_columns()) && ok;

@@ -327,8 +327,7 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
       travel_side != 0 && filter.mode == FilterMode::kCone ? std::max(half_h, filter.ahead_rad) : half_h;
   const double turn = 0.5 * (ahead - half_h) * (travel_side > 0 ? 1.0 : -1.0);
   const double wide_half = 0.5 * (ahead + half_h);
-  const float narrow_cos2_h = k.f.cos2_h;
-  k.narrow_cos2_h = narrow_cos2_h;
+  k.narrow_cos2_h = k.f.cos2_h;
   k.ahead_lowest_m =
       ahead > half_h ? static_cast<float>(-filter.floor_min_below_m) : -std::numeric_limits<float>::infinity();
   k.f.cos2_h = static_cast<float>(std::cos(wide_half) * std::cos(wide_half));
@@ -394,12 +393,9 @@ bool ScanProcessor::process(std::span<const Eigen::Vector3f> points_sensor, std:
           if (is_floor(src, rings, r0 + i, floor)) {
             keep &= ~(std::uint64_t{1} << i);
             ++floor_points;
-            const Eigen::Vector3f r = src[r0 + i] - x_sensor;
-            const float r2 = r.squaredNorm();
-            const float along = r.dot(hn_sensor);
-            const float rise = r.dot(up_sensor);
-            const bool in_view = along > 0.0F && along * along >= narrow_cos2_h * (r2 - rise * rise);
-            if (in_view && r2 < view_floor_r2) {
+            // Inside the camera's own cone: the cone widened ahead keeps nothing this low.
+            const float r2 = (src[r0 + i] - x_sensor).squaredNorm();
+            if (r2 < view_floor_r2) {
               const float z = (R * src[r0 + i] + t).z();
               view_floor_top_z = std::max(view_floor_top_z, z);
               if (r2 < near_floor_r2) {

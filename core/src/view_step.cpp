@@ -393,7 +393,6 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
     if (!fits(step)) {
       const double cam_full = step.ref.yaw_rad + params.camera_yaw_rad;
       ViewStep trial = step;
-      bool found = false;
       ViewStep best = step;
       double lo = 0.0;
       double hi = 1.0;
@@ -403,14 +402,12 @@ ViewStep view_step(const NearestSource& surface, const ViewPose& start, const Ei
         if (fits(trial)) {
           lo = mid;
           best = trial;
-          found = true;
         } else {
           hi = mid;
         }
       }
-      if (found && lo >= kMinStepFraction) {
+      if (lo >= kMinStepFraction) {  // lo > 0 only when a fraction fitted
         step = best;
-        step.shortened = true;
       } else {
         place_ref(surface, start, step.decision.signs, 0.0, rule, params, step);
         step.yaw_kept = false;

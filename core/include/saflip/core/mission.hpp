@@ -170,6 +170,13 @@ class Mission {
   /// (the berm) stays out of the image's near range there, within half a vertical step of z_t.
   /// O(1).
   void set_scan_points(const ScanPoints* points) { scan_points_ = points; }
+  /// The camera's side the mission sweeps toward, for the filter's cone to reach ahead on
+  /// (ScanProcessor::process): +1 left, -1 right; 0 when not sweeping yet, outside TRANSIT and
+  /// INSPECT, or under the paper's rule (whose cone never widens). O(1).
+  [[nodiscard]] int travel_side() const {
+    const bool sweeping = state_ == MissionState::kTransit || state_ == MissionState::kInspect;
+    return sweeping && params_.view.rule != StepRule::kPaper ? sweep_h_ : 0;
+  }
 
   /// One planning cycle. `surface`: the surface of interest; `all_points`: every point of the
   /// same scan (safety's clearance set). No allocation; O(N) queries.
@@ -214,14 +221,6 @@ class Mission {
   void note_sweep(const Signs& s, std::int64_t t_ns);
   [[nodiscard]] SignRule rule_toward(const Eigen::Vector3d& target_map_m) const;
   void new_target() { directions_ = Signs{0, 0}; }
-
- public:
-  /// The camera's side the mission sweeps toward: +1 left, -1 right, 0 none yet (ScanProcessor).
-  [[nodiscard]] int travel_side() const {
-    return (state_ == MissionState::kTransit || state_ == MissionState::kInspect) ? sweep_h_ : 0;
-  }
-
- private:
   void plan_sweeps();
   void update_leg_view();
   [[nodiscard]] double sweep_spacing_m() const;

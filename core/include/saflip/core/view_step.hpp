@@ -207,9 +207,8 @@ struct ViewStep {
   Eigen::Vector3d p_nn_ref_map_m = Eigen::Vector3d::Zero();  // nearest point to x_ref (yaw)
   double d_ref_m = 0.0;   // |p_nn_ref - x_ref| before ViewParams::distance_at_ref moved x_ref
   bool yaw_kept = false;  // nu'_x was vertical: ref yaw = start yaw
-  // The face turned under the camera faster than the horizontal step could follow: the step was
-  // shortened, or it turned in place (turn_sign: +1 left, -1 right; 0 when it did not).
-  bool shortened = false;
+  // The face turned under the camera faster than the horizontal step could follow, and no
+  // shortened step fitted: it turned in place (turn_sign: +1 left, -1 right; 0 when it did not).
   bool turned_in_place = false;
   int turn_sign = 0;
 };
